@@ -1,0 +1,221 @@
+"""Quantities: a bare number is SI, a string carries a pint unit.
+
+One pint registry is shared by the whole package (`get_registry`), created
+on first use. In it a hertz is a *cycle* per second (``"50 Hz"`` is
+314.159... rad/s), so frequencies and speeds convert the way engineers
+expect; ``rpm`` is a revolution per minute.
+
+The annotated types below (`Length`, `Stiffness`, `AngularSpeed`, ...) are
+floats in SI after validation. They accept a number (taken as SI) or a
+string such as ``"1.2 in"``, ``"200 GPa"``, ``"10000 rpm"``, check the
+dimension, and reject NaN, infinities and booleans. `parse_quantity` does
+the same conversion outside pydantic (e.g. for command line options).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Annotated, Any, Callable
+
+from pydantic import BeforeValidator, WithJsonSchema
+from pydantic_core import PydanticCustomError
+
+__all__ = [
+    "QuantityError", "get_registry", "parse_quantity", "to_si", "quantity",
+    "Length", "PositiveLength", "NonNegativeLength", "PositiveArea",
+    "PositiveSecondMoment", "NonNegativeMass", "NonNegativeMassInertia",
+    "NonNegativeDensity", "PositiveModulus", "Stiffness", "Damping",
+    "AngularSpeed", "NonNegativeAngularSpeed", "Number",
+]
+
+_REGISTRY = None
+
+# SI unit -> (name of the quantity, an example written with a unit)
+KINDS: dict[str, tuple[str, str]] = {
+    "m": ("length", "'1.2 in'"),
+    "m^2": ("area", "'3.1 cm^2'"),
+    "m^4": ("second moment of area", "'7.85e-9 m^4'"),
+    "kg": ("mass", "'16.5 kg'"),
+    "kg*m^2": ("mass moment of inertia", "'0.094 kg*m^2'"),
+    "kg/m^3": ("density", "'7.8 g/cm^3'"),
+    "Pa": ("modulus (pressure)", "'200 GPa'"),
+    "N/m": ("stiffness", "'1.5e5 lbf/in'"),
+    "N*s/m": ("damping coefficient", "'1 lbf*s/in'"),
+    "rad/s": ("angular speed", "'10000 rpm'"),
+    "": ("number", "'150 percent'"),
+}
+
+
+# other dimensions, named in error messages only
+_OTHER_DIMENSIONS = {"s": "time", "m/s": "linear speed", "N": "force", "N*m": "moment (or energy)",
+                     "m^3": "volume", "kg/m": "mass per length"}
+
+
+def _a(word: str) -> str:
+    return ("an " if word[:1] in "aeiou" else "a ") + word
+
+
+class QuantityError(ValueError):
+    """A value that is not a finite quantity of the expected dimension."""
+
+
+def get_registry():
+    """The package's pint UnitRegistry (created on first call)."""
+    global _REGISTRY
+    if _REGISTRY is None:
+        import pint
+
+        reg = pint.UnitRegistry(on_redefinition="ignore")
+        reg.define("hertz = cycle / second = Hz")
+        _REGISTRY = reg
+    return _REGISTRY
+
+
+def _dimension_name(dim) -> str:
+    """'a length', 'a mass', ... for a pint dimensionality, else its text."""
+    reg = get_registry()
+    names = {u: k for u, (k, _) in KINDS.items() if u} | _OTHER_DIMENSIONS
+    for unit, kind in names.items():
+        if reg.Quantity(1, unit).dimensionality == dim:
+            return _a(kind)
+    return "dimensionless" if not dim else f"of dimension {dim}"
+
+
+def parse_quantity(value: Any, unit: str, *, gt: float | None = None,
+                   ge: float | None = None, nonzero: bool = False) -> float:
+    """Convert `value` to a float in `unit` (an SI unit, a key of KINDS).
+
+    A number is taken as already in `unit`; a string is read by pint (a
+    string without a unit, e.g. "2e11", is a number). `gt`/`ge` are bounds
+    in `unit`; `nonzero` rejects 0. Raises QuantityError, whose message says
+    what was found and what was expected.
+    """
+    kind, example = KINDS.get(unit, (unit or "number", repr(f"1 {unit}")))
+    in_unit = f" in {unit}" if unit else ""
+    expected = f"expected {_a(kind)} (a number{in_unit}, or a string with a unit such as {example})"
+    if isinstance(value, str):
+        x = _parse_text(value, unit, expected)
+        shown = repr(value) if _is_plain_number(value) else f"{value!r} (= {x:g}{' ' + unit if unit else ''})"
+    elif isinstance(value, (int, float)) and not isinstance(value, bool):
+        try:
+            x, shown = float(value), repr(value)
+        except OverflowError:
+            raise QuantityError(f"expected a finite {kind}; found a number too large") from None
+    else:
+        raise QuantityError(f"{expected}; found {describe_value(value)}")
+    unit_txt = f" {unit}" if unit else ""
+    if not math.isfinite(x):
+        raise QuantityError(f"expected a finite {kind}; found {shown}")
+    if gt is not None and not x > gt:
+        raise QuantityError(f"expected {_a(kind)} > {gt:g}{unit_txt}; found {shown}")
+    if ge is not None and not x >= ge:
+        raise QuantityError(f"expected {_a(kind)} >= {ge:g}{unit_txt}; found {shown}")
+    if nonzero and x == 0:
+        raise QuantityError(f"expected a non-zero {kind}; found {shown}")
+    return x
+
+
+def describe_value(value: Any) -> str:
+    """Short human description of a YAML value, for error messages."""
+    if isinstance(value, bool):
+        return f"a boolean ({str(value).lower()})"
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, (int, float)):
+        return repr(value)
+    return f"a {type(value).__name__} ({value!s})"
+
+
+def _is_plain_number(text: str) -> bool:
+    match = _NUMBER.match(text)
+    return bool(match) and not match.group(2)
+
+
+_NUMBER = re.compile(r"^\s*([-+]?(?:(?:\d[\d_]*(?:\.[\d_]*)?|\.\d[\d_]*)(?:[eE][-+]?\d+)?"
+                     r"|nan|inf(?:inity)?))\s*(.*?)\s*$", re.IGNORECASE)
+_EXPONENT = re.compile(r"(?:\*\*|\^)\s*")
+_SIMPLE_EXPONENT = re.compile(r"\(?[-+]?\d{1,3}(?:\.\d+)?\)?(?!\s*(?:\*\*|\^))")
+
+
+def _parse_text(text: str, unit: str, expected: str) -> float:
+    """A number, optionally followed by a unit expression ("1.5e5 lbf/in")."""
+    import pint
+
+    if not text.strip():
+        raise QuantityError(f"{expected}; found an empty string")
+    match = _NUMBER.match(text)
+    if not match:
+        raise QuantityError(f"{expected}; found {text!r}, which does not start with a number")
+    number, units_text = float(match.group(1).replace("_", "")), match.group(2)
+    if not units_text:
+        return number
+    # pint evaluates exponents: refuse towers such as m**(9**9**9) that never finish
+    if any(not _SIMPLE_EXPONENT.match(units_text, m.end()) for m in _EXPONENT.finditer(units_text)):
+        raise QuantityError(f"{expected}; found {text!r}: exponents must be plain numbers")
+    reg = get_registry()
+    try:
+        q = reg.Quantity(number, reg.parse_units(units_text))
+    except pint.UndefinedUnitError as exc:
+        raise QuantityError(f"{expected}; found {text!r}: {exc}") from None
+    except Exception:  # pint's parser raises many kinds of errors
+        raise QuantityError(f"{expected}; found {text!r}, whose unit {units_text!r} "
+                            "cannot be read") from None
+    try:
+        return float(q.to(unit or "dimensionless").magnitude)
+    except pint.DimensionalityError:
+        raise QuantityError(f"{expected}; found {text!r}, which is "
+                            f"{_dimension_name(q.dimensionality)}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise QuantityError(f"{expected}; found {text!r}, which is not a real number") from None
+
+
+def to_si(unit: str, **bounds: Any) -> Callable[[Any], float]:
+    """A pydantic before-validator converting to a float in `unit`."""
+
+    def convert(value: Any) -> float:
+        try:
+            return parse_quantity(value, unit, **bounds)
+        except QuantityError as exc:
+            raise PydanticCustomError("quantity", "{detail}", {"detail": str(exc)}) from None
+
+    return convert
+
+
+def quantity(unit: str, description: str = "", **bounds: Any):
+    """Annotated float type: SI `unit`, optional bounds gt=/ge=/nonzero=."""
+    number: dict[str, Any] = {"type": "number"}
+    if "gt" in bounds:
+        number["exclusiveMinimum"] = bounds["gt"]
+    if "ge" in bounds:
+        number["minimum"] = bounds["ge"]
+    kind = KINDS.get(unit, (unit, ""))[0]
+    schema = {
+        "anyOf": [number, {"type": "string", "description": "number with a unit, e.g. "
+                           + KINDS.get(unit, ("", "'1'"))[1]}],
+        "description": description or f"{kind}, SI unit {unit or '1'}",
+        "x-unit": unit or "1",
+    }
+    return Annotated[float, BeforeValidator(to_si(unit, **bounds)), WithJsonSchema(schema)]
+
+
+Length = quantity("m", "axial position or length, m")
+PositiveLength = quantity("m", "length > 0, m", gt=0.0)
+NonNegativeLength = quantity("m", "length >= 0, m", ge=0.0)
+PositiveArea = quantity("m^2", "area > 0, m^2", gt=0.0)
+PositiveSecondMoment = quantity("m^4", "second moment of area > 0, m^4", gt=0.0)
+NonNegativeMass = quantity("kg", "mass >= 0, kg", ge=0.0)
+NonNegativeMassInertia = quantity("kg*m^2", "mass moment of inertia >= 0, kg m^2", ge=0.0)
+NonNegativeDensity = quantity("kg/m^3", "density >= 0, kg/m^3", ge=0.0)
+PositiveModulus = quantity("Pa", "modulus > 0, Pa", gt=0.0)
+Stiffness = quantity("N/m", "stiffness coefficient, N/m")
+Damping = quantity("N*s/m", "damping coefficient, N s/m")
+AngularSpeed = quantity("rad/s", "angular speed, rad/s")
+NonNegativeAngularSpeed = quantity("rad/s", "angular speed >= 0, rad/s", ge=0.0)
+Number = quantity("", "dimensionless number")
