@@ -1,0 +1,174 @@
+"""load_model / loads_model / dump_model: model files to validated models.
+
+Every problem becomes one located message of a ModelError: YAML syntax,
+duplicate keys, pydantic field errors (mapped back to the YAML line and
+column through the path of each error) and the cross-checks of checks.py.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import os
+import types
+import typing
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from .checks import check_model_data
+from .errors import Issue, ModelError, format_path
+from .schema import Model
+from .units import describe_value
+from .yamlio import Marks, read_yaml, yaml_error_location
+
+__all__ = ["load_model", "loads_model", "dump_model"]
+
+
+def load_model(path: str | os.PathLike) -> Model:
+    """Read, validate and cross-check the model file `path`.
+
+    Returns a Model with `source` (the path as given), `sha256` (of the file
+    bytes) and `warnings` set. Raises ModelError listing every problem.
+    """
+    source = os.fspath(path)
+    try:
+        with open(source, "rb") as fh:
+            raw = fh.read()
+    except OSError as exc:
+        raise ModelError([f"{source}: cannot read the model file: {exc.strerror or exc}"]) from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ModelError([f"{source}: not a UTF-8 text file (byte {exc.start}); "
+                          "expected a YAML model file"]) from None
+    model = loads_model(text, source)
+    model.sha256 = hashlib.sha256(raw).hexdigest()
+    return model
+
+
+def loads_model(text: str, source: str = "<string>") -> Model:
+    """Like `load_model`, from YAML `text`; `source` names it in messages."""
+    try:
+        data, marks, dup_keys = read_yaml(text)
+    except yaml.YAMLError as exc:
+        loc, msg = yaml_error_location(exc)
+        raise ModelError([_where(source, loc) + f"malformed YAML: {msg}"]) from None
+    if not isinstance(data, dict):
+        found = "an empty file" if data is None else describe_value(data)
+        raise ModelError([_where(source, marks.locate(())) + "expected a mapping with name, "
+                          f"materials and rotors at the top level; found {found}"])
+    issues = [Issue(p, m, loc=loc) for p, loc, m in dup_keys]
+    model = None
+    try:
+        model = Model.model_validate(data, context={"rotordtf_skip_checks": True})
+    except ValidationError as exc:
+        issues += [_pydantic_issue(e, data) for e in exc.errors(include_url=False)]
+    errors, warnings = check_model_data(data)
+    issues += errors
+    if issues:
+        raise ModelError(_render(issues, source, marks))
+    model.source = source
+    model.warnings = _render(warnings, source, marks, prefix="warning: ")
+    return model
+
+
+def dump_model(model: Model) -> str:
+    """YAML text (SI numbers, defaults left out) that loads back to an equal model."""
+    data = model.model_dump(mode="python", by_alias=True, exclude_none=True, exclude_defaults=True)
+    head = f"# rotordtf model '{model.name}' (all quantities SI)\n"
+    return head + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100)
+
+
+# -- messages ----------------------------------------------------------------
+
+def _where(source: str, loc) -> str:
+    return f"{source}:{loc[0]}:{loc[1]}: " if loc else f"{source}: "
+
+
+def _render(issues: list[Issue], source: str, marks: Marks, prefix: str = "") -> list[str]:
+    rows = []
+    for n, issue in enumerate(issues):
+        loc = issue.loc or marks.locate(issue.path, key=issue.key)
+        msg = issue.message
+        if issue.related is not None:
+            rel = marks.locate(issue.related)
+            msg += f" (first at {format_path(issue.related)}" + (f", line {rel[0]})" if rel else ")")
+        rows.append(((loc or (0, 0)), n, _where(source, loc) + f"{format_path(issue.path)}: {prefix}{msg}"))
+    return [text for _, _, text in sorted(rows)]
+
+
+def _raw_at(data: Any, loc: tuple) -> tuple[bool, Any]:
+    for part in loc:
+        if isinstance(data, dict) and part in data:
+            data = data[part]
+        elif isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
+            data = data[part]
+        else:
+            return False, None
+    return True, data
+
+
+def _fields_at(loc: tuple) -> list[str] | None:
+    """Field names (YAML spelling) of the schema class found at `loc`."""
+    tp: Any = Model
+    for part in loc + (None,):
+        while True:  # unwrap Optional[...] / Annotated[...]
+            args = typing.get_args(tp)
+            if typing.get_origin(tp) in (typing.Union, types.UnionType):
+                tp = next(a for a in args if a is not type(None))
+            elif typing.get_origin(tp) is typing.Annotated:
+                tp = args[0]
+            else:
+                break
+        if part is None:
+            break
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            field = next((f for n, f in tp.model_fields.items() if part in (n, f.alias)), None)
+            if field is None:
+                return None
+            tp = field.annotation
+        elif typing.get_origin(tp) in (list, dict):
+            tp = typing.get_args(tp)[-1]
+        else:
+            return None
+    if isinstance(tp, type) and issubclass(tp, BaseModel):
+        return [f.alias or n for n, f in tp.model_fields.items()]
+    return None
+
+
+_SIMPLE = {
+    "string_type": "expected a text string",
+    "bool_type": "expected true or false",
+    "bool_parsing": "expected true or false",
+    "list_type": "expected a list ('- item' lines)",
+    "dict_type": "expected a mapping ('key: value' lines)",
+    "model_type": "expected a mapping ('key: value' lines)",
+    "model_attributes_type": "expected a mapping ('key: value' lines)",
+}
+
+
+def _pydantic_issue(err: dict, data: dict) -> Issue:
+    """A pydantic error as an Issue: path plus found/expected message."""
+    loc, kind, ctx = tuple(err["loc"]), err["type"], err.get("ctx") or {}
+    has_raw, raw = _raw_at(data, loc)
+    found = describe_value(raw if has_raw else err.get("input"))
+    if kind == "missing":
+        return Issue(loc, "missing: this field is required")
+    if kind == "extra_forbidden":
+        fields = _fields_at(loc[:-1]) or []
+        close = difflib.get_close_matches(str(loc[-1]), fields, n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        return Issue(loc, f"unknown field '{loc[-1]}'{hint} (expected one of: {', '.join(fields)})",
+                     key=True)
+    if kind in ("quantity", "section", "identifier", "bore", "model_check"):
+        return Issue(loc, err["msg"])
+    if kind in _SIMPLE:
+        return Issue(loc, f"{_SIMPLE[kind]}; found {found}")
+    if kind == "too_short":
+        return Issue(loc, f"expected at least {ctx.get('min_length')} item(s); found "
+                     f"{ctx.get('actual_length')}")
+    if kind == "literal_error":
+        return Issue(loc, f"expected {ctx.get('expected')}; found {found}")
+    return Issue(loc, f"{err['msg']}; found {found}")
