@@ -1,0 +1,78 @@
+"""Banded LU (LAPACK ``zgbtrf``/``zgbtrs``) for the global system, one s at a time.
+
+Storage follows LAPACK: ``ab[kl + ku + i - j, j] = A[i, j]`` with ``kl`` extra
+rows on top for the fill-in of partial pivoting.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import lapack
+
+
+class SingularMatrix(ArithmeticError):
+    """The banded matrix is exactly singular at this point."""
+
+
+@dataclass
+class BandLU:
+    """LU factors of one banded matrix."""
+
+    lu: np.ndarray
+    piv: np.ndarray
+    kl: int
+    ku: int
+
+    @property
+    def diag(self) -> np.ndarray:
+        return self.lu[self.kl + self.ku]
+
+    def logdet(self) -> complex:
+        """``log det A`` as ``log|det| + j arg det`` (the argument not unwrapped)."""
+        d = self.diag
+        swaps = np.count_nonzero(self.piv != np.arange(len(self.piv)))
+        with np.errstate(divide="ignore"):
+            mag = np.sum(np.log(np.abs(d)))
+        phase = np.sum(np.angle(d)) + np.pi * swaps
+        return complex(mag, np.angle(np.exp(1j * phase)))
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """Solve ``A x = b`` (``b`` a vector or an n×k array)."""
+        x, info = lapack.zgbtrs(self.lu, self.kl, self.ku, np.asarray(b, complex), self.piv)
+        if info != 0:  # pragma: no cover - LAPACK argument error
+            raise ValueError(f"zgbtrs failed with info={info}")
+        return x
+
+
+def factor(ab: np.ndarray, kl: int, ku: int) -> BandLU:
+    """Factor one matrix in LAPACK band storage (shape ``(2kl+ku+1, n)``)."""
+    lu, piv, info = lapack.zgbtrf(ab, kl, ku)
+    if info < 0:  # pragma: no cover
+        raise ValueError(f"zgbtrf failed with info={info}")
+    return BandLU(lu, piv, kl, ku)
+
+
+def band_to_dense(ab: np.ndarray, kl: int, ku: int) -> np.ndarray:
+    """Dense copy of band storage, for tests and small problems; ``ab`` (..., rows, n)."""
+    n = ab.shape[-1]
+    out = np.zeros(ab.shape[:-2] + (n, n), ab.dtype)
+    for j in range(n):
+        lo, hi = max(0, j - ku), min(n, j + kl + 1)
+        rows = np.arange(lo, hi)
+        out[..., rows, j] = ab[..., kl + ku + rows - j, j]
+    return out
+
+
+def band_matvec(ab: np.ndarray, kl: int, ku: int, x: np.ndarray) -> np.ndarray:
+    """``A @ x`` for one matrix in band storage; ``x`` a vector or n×k array."""
+    n = ab.shape[-1]
+    x = np.asarray(x)
+    y = np.zeros(x.shape, np.result_type(ab, x))
+    for d in range(-ku, kl + 1):  # d = i - j
+        i = np.arange(max(0, d), min(n, n + d))
+        j = i - d
+        coef = ab[kl + ku + d, j]
+        y[i] += coef[:, None] * x[j] if x.ndim == 2 else coef * x[j]
+    return y

@@ -1,0 +1,136 @@
+"""Exact transfer and dynamic stiffness of a uniform shaft span (method.md §2–3b).
+
+A span is a piece of shaft with constant section.  Its physical state
+
+    x = [u, θx, v, θy, Fx, Mx, Fy, My]      (m, rad, m, rad, N, N·m, N, N·m)
+
+obeys ``x' = A(s, Ω) x`` (method.md §3b), so its transfer matrix is the
+matrix exponential ``T = exp(A L)``.  Inside the code the state is scaled per
+span so that the exponent has entries of order one:
+
+    x̃ = [u/ℓ, θx, v/ℓ, θy, Fx ℓ²/EI, Mx ℓ/EI, Fy ℓ²/EI, My ℓ/EI],  ξ = z/ℓ
+
+which turns ``A ℓ`` into a matrix of three dimensionless numbers
+
+    p = ρA s² ℓ⁴/EI,   q = ρI s² ℓ²/EI,   g = 2 ρI Ω s ℓ²/EI.
+
+All functions are vectorised: ``s`` and ``Ω`` broadcast against each other.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+#: index of each state component in x
+U, TX, V, TY, FX, MX, FY, MY = range(8)
+
+
+@dataclass(frozen=True)
+class Section:
+    """Section properties of a span, SI: EI (N·m²), ρA (kg/m), ρI (kg·m).
+
+    ``rho_i`` is the diametral rotary inertia per length; the polar one is
+    ``2 ρI`` (circular symmetry).  Euler–Bernoulli beams carry ``rho_i = 0``.
+    """
+
+    ei: float
+    rho_a: float
+    rho_i: float
+
+
+def scaled_exponent(s, spin, sec: Section, length: float) -> np.ndarray:
+    """``A ℓ`` in scaled variables, shape ``broadcast(s, spin).shape + (8, 8)``.
+
+    ``s`` in rad/s (complex), ``spin`` the span's own spin speed in rad/s
+    (complex values are allowed: the critical-speed search continues Ω into
+    the complex plane, where everything stays analytic).
+    """
+    s, spin = np.broadcast_arrays(np.asarray(s, complex), np.asarray(spin, complex))
+    ell2 = length * length
+    p = sec.rho_a * s * s * ell2 * ell2 / sec.ei
+    q = sec.rho_i * s * s * ell2 / sec.ei
+    g = 2.0 * sec.rho_i * spin * s * ell2 / sec.ei
+    a = np.zeros(s.shape + (8, 8), complex)
+    a[..., U, TY] = 1.0
+    a[..., TX, MX] = -1.0
+    a[..., V, TX] = -1.0
+    a[..., TY, MY] = -1.0
+    a[..., FX, U] = -p
+    a[..., FY, V] = -p
+    a[..., MX, TX] = -q
+    a[..., MX, TY] = -g
+    a[..., MX, FY] = 1.0
+    a[..., MY, TX] = g
+    a[..., MY, TY] = -q
+    a[..., MY, FX] = -1.0
+    return a
+
+
+def state_scale(sec: Section, length: float) -> np.ndarray:
+    """Diagonal of S with x̃ = S x for a span of length ``length``."""
+    ell, ei = length, sec.ei
+    return np.array([1 / ell, 1, 1 / ell, 1, ell**2 / ei, ell / ei, ell**2 / ei, ell / ei])
+
+
+def growth_rate(s, spin, sec: Section) -> float:
+    """Largest spatial growth rate |eig(A)| in 1/m over the given s (and spins)."""
+    a = scaled_exponent(s, spin, sec, 1.0)
+    return float(np.max(np.abs(np.linalg.eigvals(a))))
+
+
+def transfer(s, spin, sec: Section, length: float) -> np.ndarray:
+    """Physical transfer matrix T with x(L) = T x(0), shape ``(..., 8, 8)``.
+
+    Accurate while the span is short against the wavelength (growth rate ×
+    length of a few units); longer spans should be split (see ``system``).
+    """
+    scale = state_scale(sec, length)
+    t = scipy.linalg.expm(scaled_exponent(s, spin, sec, length))
+    return t * (1.0 / scale)[:, None] * scale[None, :]
+
+
+def stiffness_from_transfer(t: np.ndarray) -> np.ndarray:
+    """Dynamic stiffness D (8×8 in [a_i; a_j]) from a transfer matrix (method.md §3b).
+
+    The forces the nodes apply to the span are +σ(0) at i and −σ(L) at j.
+    """
+    taa, tas = t[..., :4, :4], t[..., :4, 4:]
+    tsa, tss = t[..., 4:, :4], t[..., 4:, 4:]
+    x = np.linalg.inv(tas)
+    d = np.empty(t.shape, complex)
+    d[..., :4, :4] = -x @ taa
+    d[..., :4, 4:] = x
+    d[..., 4:, :4] = -(tsa - tss @ x @ taa)
+    d[..., 4:, 4:] = -tss @ x
+    return d
+
+
+def dynamic_stiffness(s, spin, sec: Section, length: float, pieces: int = 1) -> np.ndarray:
+    """Exact dynamic stiffness D(s) of a uniform span (8×8, physical units).
+
+    The span is split into ``pieces`` equal sub-spans whose stiffnesses are
+    condensed exactly; this is a reference implementation for tests and
+    small problems (the global assembly keeps sub-span unknowns instead).
+    """
+    sub = length / pieces
+    d = stiffness_from_transfer(transfer(s, spin, sec, sub))
+    total = d
+    for _ in range(pieces - 1):
+        total = condense_chain(total, d)
+    return total
+
+
+def condense_chain(d1: np.ndarray, d2: np.ndarray) -> np.ndarray:
+    """Stiffness of two spans in series (node between them condensed out)."""
+    k11, k12, k21, k22 = d1[..., :4, :4], d1[..., :4, 4:], d1[..., 4:, :4], d1[..., 4:, 4:]
+    l11, l12, l21, l22 = d2[..., :4, :4], d2[..., :4, 4:], d2[..., 4:, :4], d2[..., 4:, 4:]
+    mid = np.linalg.inv(k22 + l11)
+    out = np.empty(d1.shape, complex)
+    out[..., :4, :4] = k11 - k12 @ mid @ k21
+    out[..., :4, 4:] = -k12 @ mid @ l12
+    out[..., 4:, :4] = -l21 @ mid @ k21
+    out[..., 4:, 4:] = l22 - l21 @ mid @ l12
+    return out
