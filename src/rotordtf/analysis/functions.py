@@ -1,0 +1,57 @@
+"""``M`` as a function of one complex variable, for the zero finder (``nep``).
+
+``EigenFunction``: ``z = s`` at a fixed reference speed (eigenvalues).
+``SyncFunction``: ``z = Ω`` with ``s = j r Ω`` (synchronous critical speeds,
+the reference rotor turning at ``r Ω``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..dtf import banded
+from ..dtf.system import System
+
+
+class EigenFunction:
+    """``z ↦ M(z, speed)`` for a fixed reference speed (rad/s)."""
+
+    def __init__(self, system: System, speed: float):
+        self.system, self.speed = system, float(speed)
+        self.n = system.n
+
+    def args(self, z):
+        z = np.atleast_1d(np.asarray(z, complex))
+        return z, np.full(z.shape, self.speed, complex)
+
+    def logdet(self, z):
+        return self.system.logdet(*self.args(z))
+
+    def dense(self, z):
+        return self.system.dense(*self.args(z))
+
+    def matvec(self, z, x):
+        """``M(z) x`` for a single point ``z`` (shape (1,))."""
+        ab = self.system.band(*self.args(z))[0]
+        return banded.band_matvec(ab, self.system.kl, self.system.ku, x)
+
+    def factors(self, z):
+        ab = self.system.band(*self.args(z))
+        return [banded.factor(a, self.system.kl, self.system.ku) for a in ab]
+
+
+class SyncFunction(EigenFunction):
+    """``Ω ↦ M(j r Ω, Ω)``: zero where ``j r Ω`` is an eigenvalue at speed Ω.
+
+    Both ``s`` and the spin are continued analytically to complex ``Ω`` so
+    that the contour counting applies; physical critical speeds are the
+    real zeros.
+    """
+
+    def __init__(self, system: System, ratio: float):
+        self.system, self.ratio = system, float(ratio)
+        self.n = system.n
+
+    def args(self, z):
+        z = np.atleast_1d(np.asarray(z, complex))
+        return 1j * self.ratio * z, z

@@ -1,0 +1,407 @@
+"""Every zero of an entire matrix function in a rectangle, none missed, none spurious.
+
+The problem ``M(z) x = 0`` is nonlinear in ``z`` (``M`` is transcendental).
+``det M`` is entire (the pole-free formulation of ``dtf.system``), so by the
+argument principle the number of zeros inside a closed contour is the winding
+of ``arg det M`` around it.  The solver
+
+1. counts the zeros in the search rectangle from the phase of ``det M`` along
+   its edges, sampled adaptively with the derivative of ``log det M`` at every
+   sample: an interval is refined until the derivative predicts a change
+   below one unit and the trapezoid rule from the end derivatives matches
+   the measured increment (so no turn of phase can hide between samples);
+2. bisects rectangles (never along a symmetry line) until each holds a few
+   zeros, checking that the children's counts add up to the parent's;
+3. in each small rectangle applies Beyn's contour-integral method on an
+   enclosing circle (block Hankel with two moments, so double zeros with one
+   eigenvector are found too), with the circle's own count as the rank;
+4. polishes every estimate with its vector by Newton's method (nonlinear
+   inverse iteration), groups coincident zeros, checks each multiplicity by
+   a count on a small circle around it, and accepts the rectangle only if
+   the polished zeros inside it are exactly as many as its count —
+   otherwise it is split again.
+
+So the reported zeros, counted with multiplicity, always equal the winding
+number of the search rectangle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+PHASE_STEP = np.pi / 4
+LOGMAG_STEP = 2.0
+
+
+class MatrixFunction(Protocol):
+    """What the solver needs of ``M(z)``: batched log-determinant and factors."""
+
+    n: int
+
+    def logdet(self, z: np.ndarray) -> np.ndarray: ...
+
+    def factors(self, z: np.ndarray) -> list: ...
+
+    def dense(self, z: np.ndarray) -> np.ndarray: ...
+
+    def matvec(self, z: np.ndarray, x: np.ndarray) -> np.ndarray: ...
+
+
+class RootOnContour(ArithmeticError):
+    """A zero lies on (or within rounding of) a contour: move the contour."""
+
+
+class SearchFailed(ArithmeticError):
+    """The zeros could not be resolved to the required consistency."""
+
+
+@dataclass
+class Box:
+    """Rectangle ``[x0, x1] × [y0, y1]`` of the complex plane."""
+
+    x0: float
+    x1: float
+    y0: float
+    y1: float
+
+    @property
+    def width(self) -> float:
+        return self.x1 - self.x0
+
+    @property
+    def height(self) -> float:
+        return self.y1 - self.y0
+
+    @property
+    def center(self) -> complex:
+        return complex((self.x0 + self.x1) / 2, (self.y0 + self.y1) / 2)
+
+    def contains(self, z: complex) -> bool:
+        return self.x0 <= z.real < self.x1 and self.y0 <= z.imag < self.y1
+
+
+@dataclass
+class Zero:
+    """A zero ``z`` of ``det M`` with its multiplicity and null vectors (columns)."""
+
+    z: complex
+    multiplicity: int
+    vectors: np.ndarray
+    residual: float = 0.0
+
+
+def _wrap(a):
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+@dataclass
+class _Line:
+    """Samples of ``log det M`` and its derivative along a horizontal or vertical line."""
+
+    point: callable
+    direction: complex  #: dz/dt along the line
+    t: np.ndarray = field(default_factory=lambda: np.empty(0))
+    f: np.ndarray = field(default_factory=lambda: np.empty(0, complex))
+    df: np.ndarray = field(default_factory=lambda: np.empty(0, complex))
+
+
+def _needs_refinement(t, f, df):
+    """Intervals whose increment of log det M is not resolved by the samples.
+
+    Refine where the derivative predicts a change above one unit, where the
+    trapezoid prediction from the end derivatives disagrees with the measured
+    increment (this catches a whole turn of phase between two samples), or
+    where the phase or magnitude steps are large.
+    """
+    dt = np.diff(t)
+    d = np.diff(f)
+    meas = d.real + 1j * _wrap(d.imag)
+    pred = 0.5 * (df[:-1] + df[1:]) * dt
+    slope = np.maximum(np.abs(df[:-1]), np.abs(df[1:])) * dt
+    return ((slope > 1.0) | (np.abs(meas - pred) > 0.3)
+            | (np.abs(meas.imag) > PHASE_STEP) | (np.abs(meas.real) > LOGMAG_STEP))
+
+
+class ContourCounter:
+    """Adaptive argument-principle counting with cached edge samples."""
+
+    def __init__(self, fn: MatrixFunction, initial: int = 17):
+        self.fn = fn
+        self.initial = initial
+        self.lines: dict[tuple, _Line] = {}
+        self.evaluations = 0
+
+    def _line(self, kind: str, at: float) -> _Line:
+        key = (kind, float(at))
+        if key not in self.lines:
+            if kind == "h":
+                self.lines[key] = _Line(lambda t, y=at: t + 1j * y, 1.0)
+            else:
+                self.lines[key] = _Line(lambda t, x=at: x + 1j * t, 1j)
+        return self.lines[key]
+
+    def phase_change(self, kind: str, at: float, a: float, b: float) -> float:
+        """Change of arg det M along a line segment from parameter a to b."""
+        line = self._line(kind, at)
+        lo, hi = min(a, b), max(a, b)
+        span = hi - lo
+        need = np.linspace(lo, hi, self.initial)
+        have = line.t[(line.t >= lo) & (line.t <= hi)]
+        missing = [x for x in need if have.size == 0 or np.min(np.abs(have - x)) > span / (2 * self.initial)]
+        for x in (lo, hi):
+            if have.size == 0 or np.min(np.abs(have - x)) > 0:
+                missing.append(x)
+        self._add(line, np.unique(np.array(missing)))
+        while True:
+            inside = (line.t >= lo) & (line.t <= hi)
+            t, f, df = line.t[inside], line.f[inside], line.df[inside]
+            bad = _needs_refinement(t, f, df)
+            if not bad.any():
+                total = float(np.sum(_wrap(np.diff(f).imag)))
+                return total if b >= a else -total
+            scale = max(span, abs(line.point(lo)), abs(line.point(hi)))
+            if np.min(np.diff(t)[bad]) < 1e-12 * scale:
+                raise RootOnContour(f"zero on the contour near {line.point(t[:-1][bad][0])}")
+            self._add(line, (t[:-1][bad] + t[1:][bad]) / 2)
+
+    def _add(self, line: _Line, t_new: np.ndarray) -> None:
+        if t_new.size == 0:
+            return
+        scale = max(np.max(np.abs(line.point(t_new))), 1e-300)
+        eps = 1e-7 * scale
+        z = line.point(t_new)
+        both = self.fn.logdet(np.concatenate([z, z + eps * line.direction]))
+        self.evaluations += 2 * len(z)
+        f_new, f_eps = both[: len(z)], both[len(z):]
+        diff = f_eps - f_new
+        df_new = (diff.real + 1j * _wrap(diff.imag)) / eps
+        t = np.concatenate([line.t, t_new])
+        order = np.argsort(t, kind="stable")
+        line.t = t[order]
+        line.f = np.concatenate([line.f, f_new])[order]
+        line.df = np.concatenate([line.df, df_new])[order]
+
+    def count(self, box: Box) -> int:
+        """Number of zeros inside ``box`` (with multiplicity)."""
+        total = (self.phase_change("h", box.y0, box.x0, box.x1)
+                 + self.phase_change("v", box.x1, box.y0, box.y1)
+                 + self.phase_change("h", box.y1, box.x1, box.x0)
+                 + self.phase_change("v", box.x0, box.y1, box.y0))
+        winding = total / (2 * np.pi)
+        n = int(round(winding))
+        if abs(winding - n) > 0.05 or n < 0:
+            raise SearchFailed(f"non-integer winding {winding:.3f} around {box}")
+        return n
+
+
+def circle_count(fn: MatrixFunction, center: complex, radius: float, f0: np.ndarray) -> int:
+    """Zeros inside a circle, from log det samples ``f0`` at equispaced angles, refined."""
+    theta = np.linspace(0, 2 * np.pi, len(f0), endpoint=False)
+    th = np.append(theta, 2 * np.pi)
+    f = np.append(f0, f0[0])
+    for _ in range(40):
+        d = np.diff(f)
+        bad = (np.abs(_wrap(d.imag)) > PHASE_STEP) | (np.abs(d.real) > LOGMAG_STEP)
+        if not bad.any():
+            w = np.sum(_wrap(d.imag)) / (2 * np.pi)
+            n = int(round(w))
+            if abs(w - n) > 0.05:
+                raise SearchFailed("non-integer winding on a circle")
+            return n
+        if np.min(np.diff(th)[bad]) < 1e-12:
+            raise RootOnContour("zero on a circle")
+        mid = (th[:-1][bad] + th[1:][bad]) / 2
+        fm = fn.logdet(center + radius * np.exp(1j * mid))
+        th = np.concatenate([th, mid])
+        f = np.concatenate([f, fm])
+        order = np.argsort(th)
+        th, f = th[order], f[order]
+    raise SearchFailed("circle count did not converge")
+
+
+def beyn(fn: MatrixFunction, center: complex, radius: float, rank: int,
+         points: int = 64, rng=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Beyn's method (two moments, block Hankel) on a circle.
+
+    Returns the ``rank`` eigenvalue estimates, their vectors (n × rank) and
+    the log det samples on the circle (for counting).
+    """
+    rng = np.random.default_rng(12345) if rng is None else rng
+    n = fn.n
+    cols = max(1, (rank + 1) // 2) + 2
+    probe = rng.standard_normal((n, cols)) + 1j * rng.standard_normal((n, cols))
+    theta = 2 * np.pi * np.arange(points) / points
+    w = np.exp(1j * theta)
+    z = center + radius * w
+    lus = fn.factors(z)
+    logs = np.array([lu.logdet() for lu in lus])
+    if rank == 0:
+        return np.empty(0, complex), np.empty((n, 0), complex), logs
+    sol = np.stack([lu.solve(probe) for lu in lus])  # (points, n, cols)
+    moments = [np.tensordot(w ** (p + 1), sol, axes=(0, 0)) / points for p in range(4)]
+    h0 = np.block([[moments[0], moments[1]], [moments[1], moments[2]]])
+    h1 = np.block([[moments[1], moments[2]], [moments[2], moments[3]]])
+    u, sv, vh = np.linalg.svd(h0, full_matrices=False)
+    u, sv, vh = u[:, :rank], sv[:rank], vh[:rank]
+    b = u.conj().T @ h1 @ vh.conj().T / sv
+    lam, y = np.linalg.eig(b)
+    vec = u[:n] @ y
+    vec /= np.linalg.norm(vec, axis=0, keepdims=True)
+    return center + radius * lam, vec, logs
+
+
+def newton(fn: MatrixFunction, z: complex, x: np.ndarray, tol: float = 1e-15,
+           max_iter: int = 40) -> tuple[complex, np.ndarray]:
+    """Newton's method for one eigenpair (nonlinear inverse iteration, Ruhe).
+
+    ``u = M(z)⁻¹ M'(z) x``, ``z ← z - (wᴴx)/(wᴴu)``, ``x ← u/|u|`` with a fixed
+    normalisation vector ``w``; ``M' x`` by central differences of ``M x``.
+    Quadratic for simple and semisimple zeros.
+    """
+    w = x.copy()
+    for _ in range(max_iter):
+        h = 1e-6 * max(abs(z), 1e-8)
+        lu = fn.factors(np.array([z]))[0]
+        if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
+            return z, x  # exactly singular: z is the zero to machine precision
+        dmx = (fn.matvec(np.array([z + h]), x) - fn.matvec(np.array([z - h]), x)) / (2 * h)
+        u = lu.solve(dmx)
+        denom = np.vdot(w, u)
+        if denom == 0 or not np.isfinite(denom):
+            return complex(np.nan), x
+        step = np.vdot(w, x) / denom
+        z = z - step
+        x = u / np.linalg.norm(u)
+        if abs(step) <= tol * max(abs(z), 1.0):
+            break
+    return z, x
+
+
+def null_space(fn: MatrixFunction, z: complex, dim: int, rng=None) -> tuple[np.ndarray, float]:
+    """Orthonormal null vectors (n × dim) of M(z) by inverse iteration, and the residual."""
+    rng = np.random.default_rng(7) if rng is None else rng
+    shift = z + 1e-11 * max(abs(z), 1.0) * (1 + 1j)
+    lu = fn.factors(np.array([shift]))[0]
+    x = rng.standard_normal((fn.n, dim)) + 1j * rng.standard_normal((fn.n, dim))
+    for _ in range(3):
+        x, _ = np.linalg.qr(lu.solve(x))
+    res = float(np.linalg.norm(fn.matvec(np.array([z]), x)) / np.sqrt(dim))
+    return x, res
+
+
+def cluster(values: np.ndarray, tol: float) -> list[list[int]]:
+    """Group indices of values closer than ``tol`` (single linkage)."""
+    groups: list[list[int]] = []
+    for i, v in enumerate(values):
+        for g in groups:
+            if np.min(np.abs(values[g] - v)) < tol:
+                g.append(i)
+                break
+        else:
+            groups.append([i])
+    return groups
+
+
+def solve_box(fn: MatrixFunction, box: Box, count: int) -> list[Zero] | None:
+    """The ``count`` zeros of a small box, or None if they could not be resolved."""
+    center = box.center
+    radius = 0.5 * abs(complex(box.width, box.height)) * 1.15
+    _, _, logs = beyn(fn, center, radius, 0)
+    try:
+        m = circle_count(fn, center, radius, logs)
+    except (RootOnContour, SearchFailed):
+        return None
+    if m > count + 8:
+        return None
+    est, vecs, _ = beyn(fn, center, radius, m)
+    polished = []
+    for k in range(len(est)):
+        z, _ = newton(fn, complex(est[k]), vecs[:, k])
+        if not np.isfinite(z) or abs(z - est[k]) > radius:
+            return None
+        if box.contains(z):
+            polished.append(z)
+    zeros = []
+    for g in cluster(np.array(polished), 1e-8 * radius):
+        z = complex(np.mean(np.array(polished)[g]))
+        zeros.append(Zero(z, len(g), np.empty((fn.n, 0))))
+    if sum(zr.multiplicity for zr in zeros) != count:
+        return None
+    # verify every multiplicity on a small circle of its own: two estimates
+    # polished onto one simple zero (while another zero went unfound) fail here
+    for zr in zeros:
+        others = [abs(o.z - zr.z) for o in zeros if o is not zr]
+        r = min([1e-5 * radius] + [d / 3 for d in others])
+        try:
+            _, _, lg = beyn(fn, zr.z, r, 0, points=16)
+            if circle_count(fn, zr.z, r, lg) != zr.multiplicity:
+                return None
+        except (RootOnContour, SearchFailed):
+            return None
+        zr.vectors, zr.residual = null_space(fn, zr.z, zr.multiplicity)
+    return zeros
+
+
+def merge(zeros: list[Zero], tol: float) -> list[Zero]:
+    """Merge zeros closer than ``tol`` (polishing can bring two estimates together)."""
+    out: list[Zero] = []
+    for zr in zeros:
+        for o in out:
+            if abs(o.z - zr.z) < tol:
+                o.multiplicity += zr.multiplicity
+                o.vectors = np.linalg.qr(np.hstack([o.vectors, zr.vectors]))[0][:, :o.multiplicity]
+                break
+        else:
+            out.append(zr)
+    return out
+
+
+def find_zeros(fn: MatrixFunction, box: Box, per_box: int = 4, max_boxes: int = 20000) -> list[Zero]:
+    """All zeros of det M in ``box`` with multiplicities; their total equals the winding."""
+    counter = ContourCounter(fn)
+    total = counter.count(box)
+    stack = [(box, total, 0)]
+    found: list[Zero] = []
+    visited = 0
+    while stack:
+        b, c, depth = stack.pop()
+        visited += 1
+        if visited > max_boxes:
+            raise SearchFailed("too many boxes")
+        if c == 0:
+            continue
+        if c <= per_box or depth > 60:
+            zeros = solve_box(fn, b, c)
+            if zeros is not None:
+                found.extend(zeros)
+                continue
+            if depth > 60:
+                raise SearchFailed(f"could not resolve {c} zeros in {b}")
+        children = split(counter, b, c, depth)
+        stack.extend((child, cc, depth + 1) for child, cc in children)
+    found.sort(key=lambda zr: (zr.z.imag, zr.z.real))
+    return found
+
+
+_FRACTIONS = (0.5 + 0.0137, 0.5 - 0.0291, 0.5 + 0.0443, 0.5 - 0.0611, 0.5 + 0.0789)
+
+
+def split(counter: ContourCounter, b: Box, c: int, depth: int) -> list[tuple[Box, int]]:
+    """Split ``b`` across its longer side, off-centre, so that the counts add up."""
+    for frac in _FRACTIONS[depth % 2:] + _FRACTIONS[: depth % 2]:
+        if b.width >= b.height:
+            x = b.x0 + frac * b.width
+            kids = [Box(b.x0, x, b.y0, b.y1), Box(x, b.x1, b.y0, b.y1)]
+        else:
+            y = b.y0 + frac * b.height
+            kids = [Box(b.x0, b.x1, b.y0, y), Box(b.x0, b.x1, y, b.y1)]
+        try:
+            counts = [counter.count(k) for k in kids]
+        except RootOnContour:
+            continue
+        if sum(counts) == c:
+            return list(zip(kids, counts))
+    raise SearchFailed(f"counts of the halves of {b} never added up to {c}")
