@@ -22,10 +22,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
+
+from .expm import expm
 
 #: index of each state component in x
 U, TX, V, TY, FX, MX, FY, MY = range(8)
+#: largest growth-rate × span length allowed in one exponential (e^KAPPA is the worst growth)
+KAPPA = 2.0
 
 
 @dataclass(frozen=True)
@@ -88,7 +91,7 @@ def transfer(s, spin, sec: Section, length: float) -> np.ndarray:
     length of a few units); longer spans should be split (see ``system``).
     """
     scale = state_scale(sec, length)
-    t = scipy.linalg.expm(scaled_exponent(s, spin, sec, length))
+    t = expm(scaled_exponent(s, spin, sec, length))
     return t * (1.0 / scale)[:, None] * scale[None, :]
 
 
@@ -108,13 +111,22 @@ def stiffness_from_transfer(t: np.ndarray) -> np.ndarray:
     return d
 
 
-def dynamic_stiffness(s, spin, sec: Section, length: float, pieces: int = 1) -> np.ndarray:
+def pieces_needed(s, spin, sec: Section, length: float) -> int:
+    """Sub-spans needed so that growth rate × sub-span length ≤ KAPPA."""
+    return max(1, int(np.ceil(growth_rate(s, spin, sec) * length / KAPPA)))
+
+
+def dynamic_stiffness(s, spin, sec: Section, length: float, pieces: int | None = None) -> np.ndarray:
     """Exact dynamic stiffness D(s) of a uniform span (8×8, physical units).
 
-    The span is split into ``pieces`` equal sub-spans whose stiffnesses are
-    condensed exactly; this is a reference implementation for tests and
-    small problems (the global assembly keeps sub-span unknowns instead).
+    The span is split into ``pieces`` equal sub-spans (default: enough for
+    full accuracy at these s) whose stiffnesses are condensed exactly; a
+    reference implementation for tests and small problems (the global
+    assembly keeps sub-span unknowns instead).  Has poles at the span's
+    clamped–clamped frequencies, as any dynamic stiffness does.
     """
+    if pieces is None:
+        pieces = pieces_needed(s, spin, sec, length)
     sub = length / pieces
     d = stiffness_from_transfer(transfer(s, spin, sec, sub))
     total = d

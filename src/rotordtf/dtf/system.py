@@ -30,15 +30,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 import scipy.sparse
 
 from . import banded
+from .expm import expm
 from .lumped import LumpedPart, bearing, intershaft, thin_disk
-from .segment import Section, growth_rate, scaled_exponent, state_scale
+from .segment import KAPPA, Section, pieces_needed, scaled_exponent, state_scale
 
-#: largest growth-rate × span length allowed (e^KAPPA is the worst growth)
-KAPPA = 2.0
 #: number of unknowns per node (u, θx, v, θy)
 NDOF = 4
 
@@ -104,10 +102,7 @@ def span_counts(model, max_s: float, max_speed: float) -> dict[str, int]:
         spin = abs(rotor.ratio) * max_speed
         z = {n.id: n.z for n in rotor.nodes}
         for seg in rotor.segments:
-            sec = segment_section(model, seg)
-            rate = growth_rate(ring, spin, sec)
-            length = z[seg.end] - z[seg.start]
-            counts[seg.id] = max(1, int(np.ceil(rate * length / KAPPA)))
+            counts[seg.id] = pieces_needed(ring, spin, segment_section(model, seg), z[seg.end] - z[seg.start])
     return counts
 
 
@@ -147,6 +142,7 @@ class System:
                 chain = [index[seg.start]]
                 for p in range(1, k):
                     chain.append(len(nodes))
+                    index[f"{seg.id}#{p}"] = len(nodes)
                     nodes.append(NodeBlock(f"{seg.id}#{p}", r, z0 + p * length, True))
                 chain.append(index[seg.end])
                 for p in range(k):
@@ -260,7 +256,7 @@ class System:
             groups.setdefault((sp.sec, sp.length, sp.ratio), []).append(i)
         for (sec, length, ratio), idx in groups.items():
             sc = state_scale(sec, length)
-            t = scipy.linalg.expm(scaled_exponent(s, speed * ratio, sec, length))
+            t = expm(scaled_exponent(s, speed * ratio, sec, length))
             out[idx] = (t * (1.0 / sc)[:, None] * sc[None, :])[None]
         return out
 
@@ -341,6 +337,6 @@ class System:
         if dz <= 0:
             return x0
         sc = state_scale(sp.sec, dz)
-        t = scipy.linalg.expm(scaled_exponent(np.array([s]), np.array([speed * sp.ratio]), sp.sec, dz))[0]
+        t = expm(scaled_exponent(np.array([s]), np.array([speed * sp.ratio]), sp.sec, dz))[0]
         t = t * (1.0 / sc)[:, None] * sc[None, :]
         return x0 @ t.T

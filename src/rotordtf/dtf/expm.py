@@ -1,0 +1,40 @@
+"""Batched matrix exponential: Padé 13 with scaling and squaring (Higham 2005).
+
+``scipy.linalg.expm`` handles stacks, but matrix by matrix; here every step
+is one batched NumPy operation over the whole stack, which is what the
+frequency sweeps need.  Accuracy is that of scipy's (same approximant, same
+θ13 bound); ``tests/test_segment.py`` checks the two agree.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_B = np.array([64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
+               129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
+               40840800.0, 960960.0, 16380.0, 182.0, 1.0])
+_THETA13 = 5.371920351148152
+
+
+def expm(a: np.ndarray) -> np.ndarray:
+    """``exp(a)`` for a stack of square matrices ``(..., n, n)``."""
+    a = np.asarray(a)
+    shape = a.shape
+    n = shape[-1]
+    a = a.reshape(-1, n, n)
+    norm = np.abs(a).sum(axis=-2).max(axis=-1)
+    with np.errstate(divide="ignore"):
+        s = np.maximum(0, np.ceil(np.log2(np.maximum(norm, 1e-300) / _THETA13))).astype(int)
+    a = a / (2.0 ** s)[:, None, None]
+    eye = np.eye(n)
+    a2 = a @ a
+    a4 = a2 @ a2
+    a6 = a2 @ a4
+    b = _B
+    u = a @ (a6 @ (b[13] * a6 + b[11] * a4 + b[9] * a2) + b[7] * a6 + b[5] * a4 + b[3] * a2 + b[1] * eye)
+    v = a6 @ (b[12] * a6 + b[10] * a4 + b[8] * a2) + b[6] * a6 + b[4] * a4 + b[2] * a2 + b[0] * eye
+    r = np.linalg.solve(v - u, v + u)
+    for step in range(int(s.max()) if s.size else 0):
+        sel = s > step
+        r[sel] = r[sel] @ r[sel]
+    return r.reshape(shape)
