@@ -1,0 +1,196 @@
+"""Eigenvalues and modes of a model at a given speed (``rotordtf eigen``).
+
+Search region (documented in docs/design.md): every eigenvalue ``λ`` with
+
+    h ≤ Im λ ≤ F   and   -F ≤ Re λ ≤ F,      h = 1e-6 F,
+
+i.e. every oscillating mode up to ``F`` whose damping ratio is at most about
+0.7 at the top of the band (and any unstable one).  Roots in the lower half
+plane are the conjugates.  Rigid-body modes (``λ = 0``) are found separately
+from the null space of ``M(0)``.  With no ``max_freq``, ``F`` grows by ×4 from
+a low estimate until the region holds at least ``modes`` eigenvalues
+(default 10); the ``modes`` lowest are then reported.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..dtf.system import System
+from . import nep, whirl
+from .functions import EigenFunction
+
+DEFAULT_MODES = 10
+
+
+@dataclass
+class EigenResult:
+    """Eigenvalues (rad/s, complex, ``Im ≥ 0``) and modes of a model at one speed.
+
+    ``shapes[k]`` holds the mode's full physical unknown vector; use
+    :func:`nodal_shape` and :func:`shape_along` to read displacements.
+    Mode shapes are normalised to a largest nodal translation of 1 with a
+    real positive phase there.
+    """
+
+    speed: float  #: reference speed Ω (rad/s)
+    eigenvalues: np.ndarray  #: complex, rad/s
+    whirl: list[str]
+    whirl_indicator: np.ndarray
+    shapes: np.ndarray  #: (modes, unknowns) physical, complex
+    rigid_body_modes: int
+    max_freq: float  #: F of the search region (rad/s)
+    system: System = field(repr=False)
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def freq_hz(self) -> np.ndarray:
+        """Damped natural frequencies (Hz)."""
+        return self.eigenvalues.imag / (2 * np.pi)
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """``ζ = -Re λ / |λ|``."""
+        return -self.eigenvalues.real / np.abs(self.eigenvalues)
+
+    @property
+    def log_dec(self) -> np.ndarray:
+        """Logarithmic decrement ``δ = -2π Re λ / Im λ``."""
+        return -2 * np.pi * self.eigenvalues.real / self.eigenvalues.imag
+
+
+def user_nodes(system: System) -> list[str]:
+    """Ids of the model's own nodes (not span junctions), rotor by rotor."""
+    return [nb.id for nb in system.nodes if not nb.hidden]
+
+
+def nodal_shape(result: EigenResult, k: int) -> dict[str, np.ndarray]:
+    """``{node id: [u, θx, v, θy]}`` of mode ``k``."""
+    return {nid: result.system.node_displacement(result.shapes[k], nid) for nid in user_nodes(result.system)}
+
+
+def shape_along(result: EigenResult, k: int, rotor: int, z: np.ndarray) -> np.ndarray:
+    """Exact mode shape ``[u, θx, v, θy]`` of mode ``k`` at axial positions ``z`` (m) of a rotor."""
+    lam = result.eigenvalues[k]
+    return np.array([result.system.state_at(result.shapes[k], lam, result.speed, rotor, zz)[:4] for zz in z])
+
+
+def _uv(system: System, vec_full: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``u, v`` at every node of the assembly (the model's and the span junctions
+    inside segments) of one vector (nodes,) or of rows (nodes, m)."""
+    ids = [nb.id for nb in system.nodes]
+    a = np.array([system.node_displacement(vec_full, nid) for nid in ids])  # (nodes, [m,] 4)
+    return a[..., 0], a[..., 2]
+
+
+def _normalise(system: System, vec_full: np.ndarray) -> np.ndarray:
+    u, v = _uv(system, vec_full)
+    amp = np.concatenate([u, v])
+    k = int(np.argmax(np.abs(amp)))
+    return vec_full / amp[k] if abs(amp[k]) > 0 else vec_full
+
+
+def spin_sense(model) -> float:
+    """+1 if the reference (first) rotor spins about +z at positive speed, else -1."""
+    return 1.0 if model.rotors[0].ratio > 0 else -1.0
+
+
+def mode_vectors(system: System, zero: nep.Zero) -> np.ndarray:
+    """Physical mode vectors (m, unknowns) of a zero; a multiple zero's basis is
+    rotated to extremise whirl (forward first)."""
+    rows = system.unscale(zero.vectors.T)
+    if zero.multiplicity > 1:
+        u, v = _uv(system, rows)
+        rows = (rows.T @ whirl.split_by_whirl(u, v)).T
+    return np.array([_normalise(system, r) for r in rows])
+
+
+def classify(system: System, zero: nep.Zero, sense: float):
+    """Physical mode vectors, whirl words and indicators of one (possibly multiple) zero.
+
+    ``sense`` is +1 when forward means a positive indicator (reference rotor
+    spinning about +z and ``Im λ > 0``), -1 otherwise.
+    """
+    vecs, words, inds = [], [], []
+    for vec in mode_vectors(system, zero):
+        u, v = _uv(system, vec)
+        w, ind = whirl.mode_whirl(u, sense * v)
+        vecs.append(vec)
+        words.append(w)
+        inds.append(ind)
+    return vecs, words, inds
+
+
+def rigid_body_count(fn: EigenFunction, radius: float) -> int:
+    """Rigid-body modes: half the number of zeros of det M within ``radius`` of 0.
+
+    A rigid-body mode makes ``M`` grow like ``s²`` (a double zero at 0), so
+    ``count // 2`` modes; found by the argument principle on a small circle.
+    """
+    _, _, logs = nep.beyn(fn, 0.0, radius, 0, points=16)
+    return nep.circle_count(fn, 0.0, radius, logs) // 2
+
+
+def first_estimate(model) -> float:
+    """A low frequency (rad/s) to start the search band from: 1e-3 × the lowest
+    pinned–pinned bending frequency of any shaft section over its rotor's length."""
+    best = np.inf
+    for rotor in model.rotors:
+        length = max(n.z for n in rotor.nodes) - min(n.z for n in rotor.nodes)
+        for seg in rotor.segments:
+            mat = model.materials[seg.material]
+            if mat.rho > 0:
+                best = min(best, np.pi**2 / length**2 * np.sqrt(mat.E * seg.inertia / (mat.rho * seg.area)))
+    return 1e-3 * (best if np.isfinite(best) else 1.0)
+
+
+def search_box(f: float) -> nep.Box:
+    return nep.Box(-f, f, 1e-6 * f, f)
+
+
+def eigen(model, speed: float = 0.0, max_freq: float | None = None,
+          modes: int | None = None) -> EigenResult:
+    """Every eigenvalue of ``model`` at reference speed ``speed`` (rad/s) in the search region.
+
+    ``max_freq`` (rad/s) bounds the region; without it the band grows until
+    it holds ``modes`` eigenvalues (default 10).  ``modes`` keeps the lowest
+    ones.  Raises :class:`nep.SearchFailed` if the zeros cannot be resolved.
+    """
+    speed = float(speed)
+    max_s_speed = abs(speed) * max(abs(r.ratio) for r in model.rotors)
+    if max_freq is None:
+        modes = DEFAULT_MODES if modes is None else modes
+        f = first_estimate(model)
+        for _ in range(40):
+            fn = EigenFunction(System(model, 1.5 * f, max_s_speed), speed)
+            if nep.ContourCounter(fn).count(search_box(f)) >= modes:
+                break
+            f *= 4.0
+    else:
+        f = float(max_freq)
+    system = System(model, 1.5 * f, max_s_speed)
+    fn = EigenFunction(system, speed)
+    zeros = nep.find_zeros(fn, search_box(f))
+    lam, vecs, words, inds = [], [], [], []
+    for zr in zeros:
+        v, w, i = classify(system, zr, spin_sense(model) * np.sign(zr.z.imag or 1.0))
+        lam += [zr.z] * zr.multiplicity
+        vecs += v
+        words += w
+        inds += i
+    order = np.argsort(np.array([z.imag for z in lam]), kind="stable")
+    if modes is not None:
+        order = order[:modes]
+    n_unknowns = len(system.keep)
+    return EigenResult(
+        speed=speed,
+        eigenvalues=np.array([lam[i] for i in order], complex),
+        whirl=[words[i] for i in order],
+        whirl_indicator=np.array([inds[i] for i in order]),
+        shapes=np.array([vecs[i] for i in order]).reshape(len(order), n_unknowns),
+        rigid_body_modes=rigid_body_count(fn, 0.5 * search_box(f).y0),
+        max_freq=f,
+        system=system,
+    )
