@@ -1,0 +1,98 @@
+"""The engine against exact solutions (method.md §7) and published values (§8, dual-rotor.md)."""
+
+import numpy as np
+import pytest
+
+from rotordtf.analysis.critical import critical_speeds
+from rotordtf.analysis.eigen import eigen, nodal_shape, shape_along
+from rotordtf.model import load_model, loads_model
+
+from conftest import analytic_critical, analytic_whirl, pinned_shaft_yaml
+
+N_MODES = 30
+
+
+@pytest.mark.parametrize("spin", [0.0, 3000.0])
+def test_pinned_rayleigh_shaft_first_30_modes(pinned_shaft, spin):
+    exact = sorted(w for n in range(1, N_MODES + 1) for w in analytic_whirl(n, spin))
+    top = analytic_whirl(N_MODES, spin)[0]
+    nxt = analytic_whirl(N_MODES + 1, spin)[1]
+    res = eigen(pinned_shaft, spin, max_freq=0.5 * (top + nxt))
+    assert len(res.eigenvalues) == 2 * N_MODES  # none missed, none spurious
+    got = np.sort(res.eigenvalues.imag)
+    np.testing.assert_allclose(got, exact, rtol=1e-8)
+    assert np.all(np.abs(res.eigenvalues.real) <= 1e-8 * np.abs(res.eigenvalues))
+    assert res.rigid_body_modes == 0
+
+
+def test_whirl_labels_follow_the_mode_not_the_sign(pinned_shaft):
+    spin = 3000.0
+    res = eigen(pinned_shaft, spin, max_freq=1.05 * analytic_whirl(3, spin)[0])
+    for n in (1, 2, 3):
+        fwd, bwd = analytic_whirl(n, spin)
+        k_f = int(np.argmin(np.abs(res.eigenvalues.imag - fwd)))
+        k_b = int(np.argmin(np.abs(res.eigenvalues.imag - bwd)))
+        assert res.whirl[k_f] == "forward" and res.whirl_indicator[k_f] == pytest.approx(1, abs=1e-6)
+        assert res.whirl[k_b] == "backward" and res.whirl_indicator[k_b] == pytest.approx(-1, abs=1e-6)
+
+
+def test_double_modes_at_rest_are_split_into_forward_and_backward(pinned_shaft):
+    res = eigen(pinned_shaft, 0.0, modes=4)
+    assert res.eigenvalues[0] == pytest.approx(res.eigenvalues[1], rel=1e-12)
+    assert sorted(res.whirl[:2]) == ["backward", "forward"]
+
+
+def test_mode_shape_is_the_exact_sine(pinned_shaft):
+    res = eigen(pinned_shaft, 0.0, modes=6)
+    z = np.linspace(0, 0.4, 17)
+    for k, n in ((0, 1), (2, 2), (4, 3)):
+        a = shape_along(res, k, 0, z)
+        amp = np.sqrt(np.abs(a[:, 0]) ** 2 + np.abs(a[:, 2]) ** 2)
+        np.testing.assert_allclose(amp / amp.max(), np.abs(np.sin(n * np.pi * z / 0.4)), atol=1e-9)
+
+
+def test_pinned_shaft_critical_speeds():
+    model = loads_model(pinned_shaft_yaml())
+    res = critical_speeds(model, max_speed=2.2e5)
+    expected = []
+    for n in range(1, 40):
+        fwd, bwd = analytic_critical(n)
+        expected += [(bwd, "backward")] + ([(fwd, "forward")] if fwd is not None else [])
+    expected = sorted(e for e in expected if e[0] < 2.2e5)
+    assert len(res.speeds) == len(expected)
+    np.testing.assert_allclose(res.speeds, [e[0] for e in expected], rtol=1e-8)
+    assert res.whirl == [e[1] for e in expected]
+
+
+def test_shaft_disk_critical_speeds():
+    res = critical_speeds(load_model("models/paper/shaft_disk.yaml"), max_speed=600.0)
+    np.testing.assert_allclose(res.speeds, [254.08, 306.06, 506.71], rtol=1e-4)
+    # the source paper calls the first two "forward": the physics says otherwise
+    assert res.whirl == ["backward", "forward", "backward"]
+
+
+def test_dual_rotor_forward_critical_speeds():
+    res = critical_speeds(load_model("models/paper/dual_rotor.yaml"), max_speed=1500.0)
+    fwd = res.speeds[np.array(res.whirl) == "forward"]
+    for target in (765.0, 1244.4):
+        assert np.min(np.abs(fwd - target)) <= 1e-3 * target
+
+
+def test_critical_speed_is_an_eigenvalue_at_that_speed():
+    model = load_model("models/paper/shaft_disk.yaml")
+    crit = critical_speeds(model, max_speed=600.0)
+    for w in crit.speeds:
+        res = eigen(model, w, max_freq=1.2 * w)
+        assert np.min(np.abs(res.eigenvalues - 1j * w)) <= 1e-9 * w
+
+
+def test_response_inside_segment_equals_node_placed_there():
+    """A node inserted at z = 0.1234 sees the same mode as the interior point."""
+    plain = eigen(loads_model(pinned_shaft_yaml()), 3000.0, modes=6)
+    split = eigen(loads_model(pinned_shaft_yaml(inner_nodes=(0.1234,))), 3000.0, modes=6)
+    np.testing.assert_allclose(split.eigenvalues, plain.eigenvalues, rtol=1e-11)
+    for k in range(6):
+        inside = shape_along(plain, k, 0, [0.1234])[0]
+        node = nodal_shape(split, k)["n1"]
+        ratio = node[0] / inside[0] if abs(inside[0]) > abs(inside[2]) else node[2] / inside[2]
+        np.testing.assert_allclose(node, ratio * inside, atol=1e-9 * np.abs(inside).max())
