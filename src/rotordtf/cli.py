@@ -166,8 +166,8 @@ def critical(
     console.print(f"reports: {folder}/critical.csv, critical.json")
 
 
-def run():  # pragma: no cover - console entry point guard
-    app()
+# -- command modules: each defines register(app) and adds its commands ------
+# (one import + register line per module; keep this list sorted)
 
 
 if __name__ == "__main__":  # pragma: no cover
