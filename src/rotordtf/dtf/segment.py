@@ -44,23 +44,27 @@ class Section:
     rho_i: float
 
 
-def scaled_exponent(s, spin, sec: Section, length: float) -> np.ndarray:
+def scaled_exponent(s, spin, sec: Section, length: float, ei_ref: float | None = None) -> np.ndarray:
     """``A ℓ`` in scaled variables, shape ``broadcast(s, spin).shape + (8, 8)``.
 
     ``s`` in rad/s (complex), ``spin`` the span's own spin speed in rad/s
     (complex values are allowed: the critical-speed search continues Ω into
-    the complex plane, where everything stays analytic).
+    the complex plane, where everything stays analytic).  The scaling uses
+    ``ei_ref`` (default: the section's own EI); a tapered span evaluates its
+    local sections against one reference.
     """
     s, spin = np.broadcast_arrays(np.asarray(s, complex), np.asarray(spin, complex))
+    ei = sec.ei if ei_ref is None else ei_ref
     ell2 = length * length
-    p = sec.rho_a * s * s * ell2 * ell2 / sec.ei
-    q = sec.rho_i * s * s * ell2 / sec.ei
-    g = 2.0 * sec.rho_i * spin * s * ell2 / sec.ei
+    p = sec.rho_a * s * s * ell2 * ell2 / ei
+    q = sec.rho_i * s * s * ell2 / ei
+    g = 2.0 * sec.rho_i * spin * s * ell2 / ei
+    flex = ei / sec.ei
     a = np.zeros(s.shape + (8, 8), complex)
     a[..., U, TY] = 1.0
-    a[..., TX, MX] = -1.0
+    a[..., TX, MX] = -flex
     a[..., V, TX] = -1.0
-    a[..., TY, MY] = -1.0
+    a[..., TY, MY] = -flex
     a[..., FX, U] = -p
     a[..., FY, V] = -p
     a[..., MX, TX] = -q
@@ -72,9 +76,9 @@ def scaled_exponent(s, spin, sec: Section, length: float) -> np.ndarray:
     return a
 
 
-def state_scale(sec: Section, length: float) -> np.ndarray:
-    """Diagonal of S with x̃ = S x for a span of length ``length``."""
-    ell, ei = length, sec.ei
+def state_scale(sec: Section, length: float, ei_ref: float | None = None) -> np.ndarray:
+    """Diagonal of S with x̃ = S x for a span of length ``length`` (EI ``ei_ref`` or the section's)."""
+    ell, ei = length, (sec.ei if ei_ref is None else ei_ref)
     return np.array([1 / ell, 1, 1 / ell, 1, ell**2 / ei, ell / ei, ell**2 / ei, ell / ei])
 
 

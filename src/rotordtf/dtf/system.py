@@ -35,7 +35,10 @@ import scipy.sparse
 from . import banded
 from .expm import expm
 from .lumped import LumpedPart, bearing, intershaft, thin_disk
+from .pieces import Piece, elements
+from .rigid import rigid_transfer
 from .segment import KAPPA, Section, pieces_needed, scaled_exponent, state_scale
+from .taper import steps_for_tolerance, varying_transfer
 
 #: number of unknowns per node (u, θx, v, θy)
 NDOF = 4
@@ -43,17 +46,43 @@ NDOF = 4
 
 @dataclass(frozen=True)
 class Span:
-    """A uniform span of a segment: from block ``start`` to block ``end``."""
+    """A span of an element (a piece or part of one): from block ``start`` to block ``end``."""
 
-    segment: str
+    segment: str  #: id of the element (segment or thick disk)
     rotor: int
     z0: float
     length: float
-    sec: Section
+    piece: Piece
     ratio: float
     start: int  #: block index of the start node
     end: int  #: block index of the end node
     block: int  #: block index of the span's σ unknowns
+    steps: int = 1  #: integration steps (varying spans)
+
+    @property
+    def sec(self) -> Section | None:
+        """Section of a uniform span, the mid-span section of a varying one, None if rigid."""
+        if self.piece.kind == "uniform":
+            return self.piece.sec
+        if self.piece.kind == "varying":
+            return self.piece.section_at(self.z0 + self.length / 2)
+        return None
+
+    def transfer(self, s, speed, upto: float | None = None) -> np.ndarray:
+        """Physical transfer matrix over the span, or from its start to ``upto`` (m)."""
+        length = self.length if upto is None else upto
+        spin = np.asarray(speed, complex) * self.ratio
+        kind = self.piece.kind
+        if kind == "rigid":
+            return rigid_transfer(s, spin, self.piece.body, None if upto is None else upto)
+        if length <= 0:
+            return np.broadcast_to(np.eye(8, dtype=complex), np.shape(s) + (8, 8)).copy()
+        if kind == "uniform":
+            sc = state_scale(self.piece.sec, length)
+            t = expm(scaled_exponent(s, spin, self.piece.sec, length))
+            return t * (1.0 / sc)[:, None] * sc[None, :]
+        steps = max(1, int(np.ceil(self.steps * length / self.length)))
+        return varying_transfer(s, spin, self.piece.section_at, self.z0, length, steps, self.piece.method)
 
 
 @dataclass(frozen=True)
@@ -66,19 +95,15 @@ class NodeBlock:
     hidden: bool
 
 
-def segment_section(model, seg) -> Section:
-    """Section of a model segment (SI)."""
-    mat = model.materials[seg.material]
-    rho_i = 0.0 if seg.beam == "euler-bernoulli" else mat.rho * seg.inertia
-    return Section(mat.E * seg.inertia, mat.rho * seg.area, rho_i)
-
-
 def lumped_parts(model, damped: bool = True) -> list[LumpedPart]:
     """Disks, bearings and inter-shaft bearings of the model as lumped parts."""
     parts = []
     for d in model.disks:
+        if getattr(d, "to", None) is not None:
+            continue  # a thick disk is a rigid element of the shaft chain (pieces.py)
         ratio = model.rotors[model.node_rotor(d.node)].ratio
-        parts.append(thin_disk(d.id, d.node, d.m, d.Id, d.Ip, ratio))
+        m, i_d, i_p = d.mass_properties(model) if hasattr(d, "mass_properties") else (d.m, d.Id, d.Ip)
+        parts.append(thin_disk(d.id, d.node, m, i_d, i_p, ratio))
     for b in model.bearings:
         parts.append(bearing(b.id, b.node, coefficients(b, damped)))
     for b in model.intershaft_bearings:
@@ -94,16 +119,29 @@ def coefficients(b, damped: bool) -> dict:
     return coef
 
 
-def span_counts(model, max_s: float, max_speed: float) -> dict[str, int]:
-    """Number of spans per segment so that growth × span length ≤ KAPPA."""
-    ring = max_s * np.exp(1j * np.linspace(0, np.pi, 9))
-    counts = {}
-    for rotor in model.rotors:
-        spin = abs(rotor.ratio) * max_speed
-        z = {n.id: n.z for n in rotor.nodes}
-        for seg in rotor.segments:
-            counts[seg.id] = pieces_needed(ring, spin, segment_section(model, seg), z[seg.end] - z[seg.start])
-    return counts
+def _cut(piece: Piece, ring: np.ndarray, spin: float) -> int:
+    """Number of spans a uniform or varying piece is cut into (growth × span ≤ KAPPA)."""
+    if piece.kind == "rigid":
+        return 1
+    if piece.kind == "uniform":
+        return pieces_needed(ring, spin, piece.sec, piece.length)
+    probes = [piece.section_at(piece.z0 + f * piece.length) for f in (0.0, 0.25, 0.5, 0.75, 1.0)]
+    need = max(pieces_needed(ring, spin, sec, piece.length) for sec in probes)
+    if piece.steps is None:
+        return need
+    divisors = [d for d in range(need, piece.steps + 1) if piece.steps % d == 0]
+    return divisors[0] if divisors else need
+
+
+def _steps(piece: Piece, n_spans: int, s_max: float, spin: float) -> int:
+    """Integration steps per span of a varying piece: as set, or by tolerance at ``s_max``."""
+    if piece.kind != "varying":
+        return 1
+    if piece.steps is not None:
+        return max(1, int(np.ceil(piece.steps / n_spans)))
+    length = piece.length / n_spans
+    return max(steps_for_tolerance(1j * s_max, spin, piece.section_at, piece.z0 + k * length, length,
+                                   piece.tol, piece.method) for k in range(n_spans))
 
 
 class System:
@@ -118,36 +156,38 @@ class System:
         self.model = model
         self.damped = damped
         self.max_s, self.max_speed = float(max_s), float(max_speed)
-        self._build_blocks(span_counts(model, self.max_s, self.max_speed))
+        self._build_blocks()
         self.parts = lumped_parts(model, damped)
         self._build_scaling()
         self._build_pattern()
 
     # ---------------------------------------------------------------- layout
-    def _build_blocks(self, counts: dict[str, int]) -> None:
+    def _build_blocks(self) -> None:
+        ring = self.max_s * np.exp(1j * np.linspace(0, np.pi, 9))
         nodes: list[NodeBlock] = []
-        keys: list[tuple] = []
         spans_raw = []
         index: dict[str, int] = {}
         for r, rotor in enumerate(self.model.rotors):
             for n in rotor.nodes:
                 index[n.id] = len(nodes)
                 nodes.append(NodeBlock(n.id, r, n.z, False))
-            z = {n.id: n.z for n in rotor.nodes}
-            for seg in rotor.segments:
-                sec = segment_section(self.model, seg)
-                k = counts[seg.id]
-                z0, z1 = z[seg.start], z[seg.end]
-                length = (z1 - z0) / k
-                chain = [index[seg.start]]
-                for p in range(1, k):
-                    chain.append(len(nodes))
-                    index[f"{seg.id}#{p}"] = len(nodes)
-                    nodes.append(NodeBlock(f"{seg.id}#{p}", r, z0 + p * length, True))
-                chain.append(index[seg.end])
-                for p in range(k):
-                    spans_raw.append((seg.id, r, z0 + p * length, length, sec, rotor.ratio,
-                                      chain[p], chain[p + 1]))
+        for el in elements(self.model):
+            ratio = self.model.rotors[el.rotor].ratio
+            spin = abs(ratio) * self.max_speed
+            cut = []  # (z0, length, piece, steps)
+            for piece in el.pieces:
+                k = _cut(piece, ring, spin)
+                steps = _steps(piece, k, self.max_s, spin)
+                cut += [(piece.z0 + p * piece.length / k, piece.length / k, piece, steps) for p in range(k)]
+            chain = [index[el.start]]
+            for p in range(1, len(cut)):
+                name = f"{el.id}#{p}"
+                index[name] = len(nodes)
+                chain.append(len(nodes))
+                nodes.append(NodeBlock(name, el.rotor, cut[p][0], True))
+            chain.append(index[el.end])
+            for p, (z0, length, piece, steps) in enumerate(cut):
+                spans_raw.append((el.id, el.rotor, z0, length, piece, ratio, chain[p], chain[p + 1], steps))
         n_nodes = len(nodes)
         keys = [(nb.z, 0, nb.rotor, i) for i, nb in enumerate(nodes)]
         keys += [(sp[2] + sp[3] / 2, 1, sp[1], n_nodes + i) for i, sp in enumerate(spans_raw)]
@@ -157,7 +197,7 @@ class System:
         self.nodes = nodes
         self.node_index = index
         self.block_pos = position  # block b (nodes first, then spans) -> position along the axis
-        self.spans = [Span(*sp[:6], start=sp[6], end=sp[7], block=n_nodes + i)
+        self.spans = [Span(*sp[:6], start=sp[6], end=sp[7], block=n_nodes + i, steps=sp[8])
                       for i, sp in enumerate(spans_raw)]
 
     def _dofs(self, block: int) -> np.ndarray:
@@ -165,8 +205,9 @@ class System:
         return NDOF * self.block_pos[block] + np.arange(NDOF)
 
     def _build_scaling(self) -> None:
-        lengths = np.array([sp.length for sp in self.spans])
-        eis = np.array([sp.sec.ei for sp in self.spans])
+        flexible = [sp for sp in self.spans if sp.sec is not None] or self.spans
+        lengths = np.array([sp.length for sp in flexible])
+        eis = np.array([sp.sec.ei if sp.sec is not None else 1.0 for sp in flexible])
         self.ref_length = float(np.median(lengths))
         self.ref_ei = float(np.median(eis))
         ell, ei = self.ref_length, self.ref_ei
@@ -249,15 +290,18 @@ class System:
 
     # ------------------------------------------------------------ evaluation
     def span_transfers(self, s: np.ndarray, speed: np.ndarray) -> np.ndarray:
-        """Physical transfer matrices of every span: (nspan, nz, 8, 8)."""
+        """Physical transfer matrices of every span: (nspan, nz, 8, 8).
+
+        Uniform spans that share section, length and rotor are exponentiated
+        in one batch.
+        """
         out = np.empty((len(self.spans), len(s), 8, 8), complex)
         groups: dict[tuple, list[int]] = {}
         for i, sp in enumerate(self.spans):
-            groups.setdefault((sp.sec, sp.length, sp.ratio), []).append(i)
-        for (sec, length, ratio), idx in groups.items():
-            sc = state_scale(sec, length)
-            t = expm(scaled_exponent(s, speed * ratio, sec, length))
-            out[idx] = (t * (1.0 / sc)[:, None] * sc[None, :])[None]
+            key = (sp.piece.sec, sp.length, sp.ratio) if sp.piece.kind == "uniform" else (i,)
+            groups.setdefault(key, []).append(i)
+        for idx in groups.values():
+            out[idx] = self.spans[idx[0]].transfer(s, speed)[None]
         return out
 
     def _values(self, s: np.ndarray, speed: np.ndarray) -> np.ndarray:
@@ -330,13 +374,12 @@ class System:
         return best
 
     def state_at(self, x_full: np.ndarray, s: complex, speed: float, rotor: int, z: float) -> np.ndarray:
-        """Physical state [u, θx, v, θy, Fx, Mx, Fy, My] inside a shaft at ``z`` (exact)."""
+        """Physical state [u, θx, v, θy, Fx, Mx, Fy, My] inside a shaft at ``z`` (exact
+        for uniform and rigid spans; to the integrator's order inside tapered ones)."""
         sp = self.span_at(rotor, z)
         x0 = np.concatenate([x_full[..., self._dofs(sp.start)], x_full[..., self._dofs(sp.block)]], -1)
         dz = z - sp.z0
         if dz <= 0:
             return x0
-        sc = state_scale(sp.sec, dz)
-        t = expm(scaled_exponent(np.array([s]), np.array([speed * sp.ratio]), sp.sec, dz))[0]
-        t = t * (1.0 / sc)[:, None] * sc[None, :]
+        t = sp.transfer(np.array([s]), np.array([speed]), upto=dz)[0]
         return x0 @ t.T

@@ -1,0 +1,116 @@
+"""Model shafts as chains of *pieces*: uniform, varying (tapered) or rigid (no I/O).
+
+Every element between two nodes of one rotor — a shaft segment, or a thick
+disk (a disk with ``to:``) — becomes one or more pieces along the axis:
+
+- a uniform segment: one ``uniform`` piece; a stepped one: one per step;
+- a tapered segment (``d_outer_end`` or ``profile``): one ``varying`` piece
+  integrated by ``taper.varying_transfer`` (``integration:`` settings);
+- a rigid segment or a thick disk: one ``rigid`` piece (``rigid.RigidBody``).
+
+``system.System`` cuts uniform and varying pieces further into spans short
+against the wavelength.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from .rigid import RigidBody
+from .segment import Section
+
+#: default tolerance of the Magnus integrator on a span's transfer matrix
+TAPER_TOL = 1e-11
+
+
+@dataclass(frozen=True)
+class Piece:
+    """A piece of an element, from ``z0`` over ``length`` (m)."""
+
+    z0: float
+    length: float
+    kind: str  #: "uniform", "varying" or "rigid"
+    sec: Section | None = None
+    section_at: Callable[[float], Section] | None = None
+    method: str = "magnus"
+    steps: int | None = None  #: integration steps over the whole piece (None: by tolerance)
+    tol: float = TAPER_TOL
+    body: RigidBody | None = None
+
+
+@dataclass(frozen=True)
+class Element:
+    """An element joining nodes ``start`` and ``end`` of rotor ``rotor``."""
+
+    id: str
+    rotor: int
+    start: str
+    end: str
+    pieces: tuple[Piece, ...]
+
+
+def section(material, area: float, inertia: float, beam: str) -> Section:
+    """Section from a material (E, rho) and area (m²), second moment (m⁴)."""
+    rho_i = 0.0 if beam == "euler-bernoulli" else material.rho * inertia
+    return Section(material.E * inertia, material.rho * area, rho_i)
+
+
+def circular(d_outer, d_inner):
+    """Area (m²) and second moment (m⁴) of a (hollow) circular section."""
+    area = np.pi / 4 * (d_outer**2 - d_inner**2)
+    inertia = np.pi / 64 * (d_outer**4 - d_inner**4)
+    return area, inertia
+
+
+def _segment_pieces(model, seg, z0: float, z1: float) -> list[Piece]:
+    if getattr(seg, "rigid", False):
+        body = RigidBody(z1 - z0, float(getattr(seg, "m", 0.0) or 0.0), float(getattr(seg, "Id", 0.0) or 0.0),
+                         float(getattr(seg, "Ip", 0.0) or 0.0))
+        return [Piece(z0, z1 - z0, "rigid", body=body)]
+    mat = model.materials[seg.material]
+    if getattr(seg, "is_tapered", False):
+        def section_at(z, seg=seg, mat=mat):
+            do, di = seg.diameters_at(np.array([z]))
+            a, i = circular(float(do[0]), float(di[0]))
+            return section(mat, a, i, seg.beam)
+
+        integ = getattr(seg, "integration", None)
+        method = getattr(integ, "method", None) or "magnus"
+        steps = getattr(integ, "steps", None)
+        tol = getattr(integ, "tol", None) or TAPER_TOL
+        return [Piece(z0, z1 - z0, "varying", section_at=section_at, method=method, steps=steps, tol=tol)]
+    parts = seg.sections() if hasattr(seg, "sections") else [(z1 - z0, seg.area, seg.inertia)]
+    pieces, z = [], z0
+    for k, (length, area, inertia) in enumerate(parts):
+        end = z1 if k == len(parts) - 1 else z + length
+        pieces.append(Piece(z, end - z, "uniform", sec=section(mat, area, inertia, seg.beam)))
+        z = end
+    return pieces
+
+
+def _thick_disk_body(model, disk, h: float) -> RigidBody:
+    if hasattr(disk, "mass_properties"):
+        m, i_d, i_p = disk.mass_properties(model)
+    else:
+        m, i_d, i_p = disk.m, disk.Id, disk.Ip
+    return RigidBody(h, float(m), float(i_d), float(i_p))
+
+
+def elements(model) -> list[Element]:
+    """Every element of every rotor, in model order (segments, then thick disks)."""
+    out = []
+    for r, rotor in enumerate(model.rotors):
+        z = {n.id: n.z for n in rotor.nodes}
+        for seg in rotor.segments:
+            out.append(Element(seg.id, r, seg.start, seg.end,
+                               tuple(_segment_pieces(model, seg, z[seg.start], z[seg.end]))))
+        for disk in model.disks:
+            to = getattr(disk, "to", None)
+            if to is not None and disk.node in z:
+                a, b = (disk.node, to) if z[disk.node] < z[to] else (to, disk.node)
+                body = _thick_disk_body(model, disk, z[b] - z[a])
+                out.append(Element(disk.id, r, a, b, (Piece(z[a], z[b] - z[a], "rigid", body=body),)))
+    return out
