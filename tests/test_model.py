@@ -185,7 +185,7 @@ BAD_CASES = {
                        "{id: s2, from: b, to: c, material: steel, d_outer: 0.05, d_inner: 0.05}",
                        "id: s2", "rotors[0].segments[1].d_inner", "expected d_inner < d_outer"),
     "section twice": ("d_outer: 0.05}\n      - {id: s2", "d_outer: 0.05, A: 1e-3}\n      - {id: s2",
-                      "id: s1", "rotors[0].segments[0]", "section given twice"),
+                      "A: 1e-3", "rotors[0].segments[0].A", "section given twice"),
     "unknown material": ("{id: s1, from: a, to: b, material: steel", "{id: s1, from: a, to: b, material: stel",
                          "id: s1", "rotors[0].segments[0].material", "unknown material 'stel'"),
     "duplicate id": ("{id: B2,", "{id: B1,", "id: B1, node: c", "bearings[1].id",

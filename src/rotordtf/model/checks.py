@@ -13,6 +13,7 @@ import difflib
 from typing import Any
 
 from .errors import Issue
+from .loads import check_loads
 from .units import QuantityError, parse_quantity
 
 
@@ -101,9 +102,64 @@ class _Checker:
         self.supported()
         self.materials_used()
         self.operating()
+        check_loads(self)
+
+    def thick_disks(self) -> dict[int, list[tuple]]:
+        """Check the faces of each thick disk; {rotor index: [(za, zb, a, b, label, path)]}."""
+        out: dict[int, list[tuple]] = {}
+        for i, disk in _items(self.d.get("disks")):
+            if disk.get("to") is None:
+                continue
+            path, did = ("disks", i), _ident(disk.get("id")) or f"#{i}"
+            a, b = _ident(disk.get("node")), _ident(disk.get("to"))
+            ia = self.node_ref(path + ("node",), a, f"disk '{did}'")
+            ib = self.node_ref(path + ("to",), b, f"'to' of disk '{did}'")
+            if not (ia and ib) or None in (ia[1], ib[1]):
+                continue
+            (ra, za), (rb, zb) = ia, ib
+            faces = f"thick disk '{did}' between '{a}' and '{b}'"
+            if ra != rb:
+                self.err(path + ("to",), f"{faces}: '{b}' is on rotor '{self.rotor_name[rb]}', '{a}' on "
+                         f"rotor '{self.rotor_name[ra]}'; expected two adjacent nodes of one rotor")
+                continue
+            if zb <= za:
+                self.err(path + ("to",), f"{faces} has thickness {zb - za:g} m (z = {za:g} to {zb:g} m); "
+                         "expected 'to' after 'node' along z")
+                continue
+            between = sorted(n for n, (r, z, _) in self.nodes.items() if r == ra and z is not None
+                             and za < z < zb)
+            if between:
+                self.err(path + ("to",), f"{faces}: node(s) {', '.join(between)} of rotor "
+                         f"'{self.rotor_name[ra]}' lie between its faces; expected two adjacent nodes")
+                continue
+            out.setdefault(ra, []).append((za, zb, a, b, f"thick disk '{did}'", path))
+        return out
+
+    def segment_shape(self, seg: dict, path: tuple, sid: str, za: float, zb: float) -> None:
+        """Steps adding up to the length, a profile covering the segment."""
+        length, tol = zb - za, 1e-9 * max(zb - za, abs(za), abs(zb))
+        steps = seg.get("steps")
+        if isinstance(steps, list) and steps and all(isinstance(x, dict) for x in steps):
+            lengths = [_z(x.get("length")) for x in steps]
+            if None not in lengths and abs(sum(lengths) - length) > 1e-9 * length:
+                self.err(path + ("steps",), f"the steps of segment '{sid}' add up to {sum(lengths):.12g} m; "
+                         f"expected the segment length {length:.12g} m (z {za:g}..{zb:g} m)")
+        profile = seg.get("profile")
+        if not (isinstance(profile, list) and len(profile) >= 2):
+            return
+        zs = [_z(p.get("z")) if isinstance(p, dict) else None for p in profile]
+        for k in range(1, len(zs)):
+            if None not in zs[k - 1:k + 1] and zs[k] <= zs[k - 1]:
+                self.err(path + ("profile", k, "z"), f"profile z = {zs[k]:g} m after z = {zs[k - 1]:g} m; "
+                         "expected increasing z")
+        for k, want, end in ((0, za, "start"), (len(zs) - 1, zb, "end")):
+            if zs[k] is not None and abs(zs[k] - want) > tol:
+                self.err(path + ("profile", k, "z"), f"profile of segment '{sid}' {end}s at z = {zs[k]:g} m; "
+                         f"expected it to cover the segment exactly, from z = {za:g} to {zb:g} m")
 
     def segments(self) -> None:
         materials = self.d.get("materials")
+        thick = self.thick_disks()
         seen: dict = {}
         for ri, rotor in self.rotors:
             name, reached, spans = self.rotor_name[ri], set(), []
@@ -133,6 +189,9 @@ class _Checker:
                 if isinstance(materials, dict) and mat is not None and mat not in map(str, materials):
                     self.err(path + ("material",), f"unknown material '{mat}'"
                              f"{_suggest(mat, map(str, materials))}")
+                elif mat is None and seg.get("rigid") is not True and "material" not in seg:
+                    self.err(path + ("material",), "missing: this field is required (only a rigid "
+                             "segment has no material)")
                 (a, ia), (b, ib) = ends
                 complete = complete and bool(ia and ib)
                 if ia and ib:
@@ -145,29 +204,45 @@ class _Checker:
                                      f"z = {za:g} m to '{b}' at z = {zb:g} m); expected a length > 0: "
                                      "'to' must lie after 'from' along z")
                         else:
-                            spans.append((za, zb, si, sid))
-            spans.sort()
-            for prev, (zc, zd, sj, sb) in zip(_running_max(spans), spans[1:]):
-                za, zb, _, sa = prev
-                if zc < zb - 1e-12 * max(1.0, abs(zb)):
-                    self.err(("rotors", ri, "segments", sj),
-                             f"segment '{sb}' (z {zc:g}..{zd:g} m) overlaps segment '{sa}' "
-                             f"(z {za:g}..{zb:g} m) on rotor '{name}'; expected segments end to end")
+                            spans.append((za, zb, a, b, f"segment '{sid}'", path))
+                            self.segment_shape(seg, path, sid, za, zb)
+            for za, zb, a, b, label, path in thick.get(ri, []):
+                reached.update((a, b))
+                parent[root(a)] = root(b)
+                spans.append((za, zb, a, b, label, path))
+            self.overlaps(sorted(spans, key=lambda x: x[:2]), name)
             if complete:  # else the unresolved ends are reported already
                 for nid, (r, _, npath) in self.nodes.items():
                     if r == ri and nid not in reached:
                         self.err(npath[:-1], f"node '{nid}' is not the end of any segment of rotor "
-                                 f"'{name}'; expected every node joined by a segment")
+                                 f"'{name}'; expected every node joined by a segment (or a thick disk)")
                 pieces = {root(n) for n in reached}
                 if len(pieces) > 1:
                     self.warn(("rotors", ri, "segments"), f"rotor '{name}' is made of {len(pieces)} "
                               "unconnected pieces of shaft")
 
+    def overlaps(self, spans: list[tuple], name: str) -> None:
+        for prev, (zc, zd, c, d, label, path) in zip(_running_max(spans), spans[1:]):
+            za, zb, a, b, other, _ = prev
+            if (a, b) == (c, d) and "thick disk" in label + other:
+                disk, seg = (label, other) if "thick disk" in label else (other, label)
+                self.err(path, f"{seg} and {disk} both join nodes '{a}' and '{b}'; expected no "
+                         "shaft segment between the faces of a thick disk (the disk replaces it)")
+            elif zc < zb - 1e-12 * max(1.0, abs(zb)):
+                self.err(path, f"{label} (z {zc:g}..{zd:g} m) overlaps {other} "
+                         f"(z {za:g}..{zb:g} m) on rotor '{name}'; expected segments end to end")
+
     def components(self) -> None:
         seen_disks, seen_bearings, pinned = {}, {}, {}
         for i, disk in _items(self.d.get("disks")):
             self.unique(seen_disks, _ident(disk.get("id")), ("disks", i, "id"), "disk id")
-            self.node_ref(("disks", i, "node"), disk.get("node"), f"disk '{_ident(disk.get('id'))}'")
+            if disk.get("to") is None:  # thick disks: see thick_disks()
+                self.node_ref(("disks", i, "node"), disk.get("node"), f"disk '{_ident(disk.get('id'))}'")
+            mat = _ident(disk.get("material"))
+            materials = self.d.get("materials")
+            if isinstance(materials, dict) and mat is not None and mat not in map(str, materials):
+                self.err(("disks", i, "material"), f"unknown material '{mat}'"
+                         f"{_suggest(mat, map(str, materials))}")
         for i, brg in _items(self.d.get("bearings")):
             self.unique(seen_bearings, _ident(brg.get("id")), ("bearings", i, "id"), "bearing id")
             self.node_ref(("bearings", i, "node"), brg.get("node"), f"bearing '{_ident(brg.get('id'))}'")
@@ -211,6 +286,7 @@ class _Checker:
         if not isinstance(materials, dict):
             return
         used = {_ident(s.get("material")) for _, r in self.rotors for _, s in _items(r.get("segments"))}
+        used |= {_ident(d.get("material")) for _, d in _items(self.d.get("disks"))}
         for name in materials:
             if str(name) not in used:
                 self.warn(("materials", name), f"material '{name}' is not used by any segment")

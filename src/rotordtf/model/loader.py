@@ -163,7 +163,7 @@ def _pydantic_issue(err: dict, data: dict) -> Issue:
         return Issue(loc, f"unknown field '{loc[-1]}'{hint} (expected one of: {', '.join(fields)})",
                      key=True)
     if kind in ("quantity", "section", "identifier", "bore", "model_check"):
-        return Issue(loc, err["msg"])
+        return Issue(loc + ((ctx["field"],) if ctx.get("field") else ()), err["msg"])
     if kind in _SIMPLE:
         return Issue(loc, f"{_SIMPLE[kind]}; found {found}")
     if kind == "too_short":

@@ -8,38 +8,20 @@ model file each quantity may instead be a string with a unit ("1.2 in").
 
 from __future__ import annotations
 
-import math
 from typing import Annotated, Literal
 
-from pydantic import (AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr,
-                      ValidationInfo, field_validator, model_validator)
-from pydantic_core import PydanticCustomError
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, model_validator
 
 from .checks import check_model_data
+from .disks import Disk
 from .errors import format_path
+from .segments import Ident, Integration, ProfilePoint, Ref, Segment, Step, fail as _fail
 from .units import (Damping, Length, NonNegativeAngularSpeed, NonNegativeDensity,
-                    NonNegativeLength, NonNegativeMass, NonNegativeMassInertia,
-                    PositiveArea, PositiveLength, PositiveModulus, PositiveSecondMoment,
-                    Stiffness, quantity)
+                    PositiveModulus, Stiffness, quantity)
 
-__all__ = ["Material", "Node", "Segment", "Rotor", "Disk", "Bearing", "InterShaftBearing",
-           "Support", "Operating", "Model"]
+__all__ = ["Material", "Node", "Segment", "Step", "ProfilePoint", "Integration", "Rotor", "Disk",
+           "Bearing", "InterShaftBearing", "Support", "Operating", "Model"]
 
-
-def _fail(kind: str, message: str) -> PydanticCustomError:
-    """A pydantic error of type `kind` whose text is exactly `message`."""
-    return PydanticCustomError(kind, "{detail}", {"detail": message})
-
-
-def _check_ident(value: str) -> str:
-    if not value or any(c.isspace() or c in ",:" for c in value):
-        raise _fail("identifier", "expected an id without spaces, ',' or ':' (ids are used in "
-                    f"'--at z7,inner:0.3' lists); found {value!r}")
-    return value
-
-
-Ident = Annotated[str, AfterValidator(_check_ident)]
-"""An id or name: non-empty, no whitespace, ',' or ':'."""
 
 NonZeroRatio = quantity("", "speed ratio to the reference speed (negative: counter-rotating)",
                         nonzero=True)
@@ -65,62 +47,6 @@ class Node(_Base):
     z: Length = Field(description="axial position, m")
 
 
-class Segment(_Base):
-    """A uniform shaft span between two nodes of the same rotor.
-
-    Section: either `d_outer` (and optionally `d_inner`, a tube) or both
-    `A` and `I`. `area` (m^2) and `inertia` (m^4, diametral second moment
-    of area) give the section in either case.
-    """
-
-    id: Ident = Field(description="segment id, unique across the model")
-    start: str = Field(alias="from", description="node id at the lower z end")
-    end: str = Field(alias="to", description="node id at the higher z end")
-    material: str = Field(description="key into the model's materials")
-    d_outer: PositiveLength | None = Field(None, description="outer diameter, m (> 0)")
-    d_inner: NonNegativeLength = Field(0.0, description="inner (bore) diameter, m (>= 0, < d_outer)")
-    A: PositiveArea | None = Field(None, description="cross-section area, m^2 (> 0)")
-    I: PositiveSecondMoment | None = Field(None, description="diametral second moment of area, m^4 (> 0)")
-    beam: Literal["rayleigh", "euler-bernoulli"] = Field("rayleigh", description="beam theory")
-
-    @field_validator("d_inner")
-    @classmethod
-    def _bore_inside(cls, value: float, info: ValidationInfo) -> float:
-        outer = info.data.get("d_outer")
-        if outer is not None and value >= outer:
-            raise _fail("bore", f"expected d_inner < d_outer = {outer:g} m; found {value:g} m")
-        return value
-
-    @model_validator(mode="after")
-    def _one_section(self) -> "Segment":
-        by_d, by_ai = self.d_outer is not None, (self.A is not None, self.I is not None)
-        if by_d and any(by_ai):
-            msg = "section given twice; expected either d_outer (and d_inner) or A and I, not both"
-        elif not by_d and not any(by_ai):
-            msg = "no section given; expected d_outer (and optionally d_inner), or both A and I"
-        elif not by_d and not all(by_ai):
-            msg = f"{'A' if by_ai[0] else 'I'} given alone; expected both A and I (or d_outer)"
-        elif not by_d and self.d_inner != 0:
-            msg = "d_inner given without d_outer; expected d_outer with it (or A and I alone)"
-        else:
-            return self
-        raise _fail("section", msg)
-
-    @property
-    def area(self) -> float:
-        """Cross-section area, m^2."""
-        if self.A is not None:
-            return self.A
-        return math.pi / 4 * (self.d_outer**2 - self.d_inner**2)
-
-    @property
-    def inertia(self) -> float:
-        """Diametral second moment of area, m^4."""
-        if self.I is not None:
-            return self.I
-        return math.pi / 64 * (self.d_outer**4 - self.d_inner**4)
-
-
 class Rotor(_Base):
     """One shaft turning at `ratio` times the reference speed."""
 
@@ -131,22 +57,12 @@ class Rotor(_Base):
     segments: list[Segment] = Field(min_length=1, description="shaft spans joining the nodes")
 
 
-class Disk(_Base):
-    """Rigid thin disk at a node, turning with its rotor."""
-
-    id: Ident = Field(description="disk id, unique among disks")
-    node: str = Field(description="node id")
-    m: NonNegativeMass = Field(description="mass, kg (>= 0)")
-    Id: NonNegativeMassInertia = Field(description="diametral mass moment of inertia, kg m^2 (>= 0)")
-    Ip: NonNegativeMassInertia = Field(description="polar mass moment of inertia, kg m^2 (>= 0)")
-
-
 class Bearing(_Base):
     """Linear bearing (or seal) from a node to ground; force on the shaft
     = -[[kxx, kxy], [kyx, kyy]] [u, v] - [[cxx, cxy], [cyx, cyy]] [u', v']."""
 
     id: Ident = Field(description="bearing id, unique among bearings and intershaft bearings")
-    node: str = Field(description="node id")
+    node: Ref = Field(description="node id")
     kxx: Stiffness = Field(0.0, description="direct stiffness, N/m")
     kxy: Stiffness = Field(0.0, description="cross-coupled stiffness, N/m")
     kyx: Stiffness = Field(0.0, description="cross-coupled stiffness, N/m")
@@ -162,8 +78,8 @@ class InterShaftBearing(_Base):
     -Kb (a_inner - a_outer), the opposite on the outer node."""
 
     id: Ident = Field(description="bearing id, unique among bearings and intershaft bearings")
-    inner: str = Field(description="node id on the inner rotor")
-    outer: str = Field(description="node id on the outer rotor (another rotor)")
+    inner: Ref = Field(description="node id on the inner rotor")
+    outer: Ref = Field(description="node id on the outer rotor (another rotor)")
     kxx: Stiffness = Field(0.0, description="direct stiffness, N/m")
     kxy: Stiffness = Field(0.0, description="cross-coupled stiffness, N/m")
     kyx: Stiffness = Field(0.0, description="cross-coupled stiffness, N/m")
@@ -177,7 +93,7 @@ class InterShaftBearing(_Base):
 class Support(_Base):
     """Simple support: u = v = 0 at the node (a constraint, not a spring)."""
 
-    node: str = Field(description="node id")
+    node: Ref = Field(description="node id")
     type: Literal["pinned"] = "pinned"
 
 
@@ -208,6 +124,9 @@ class Model(_Base):
 
     @model_validator(mode="after")
     def _cross_checks(self, info: ValidationInfo) -> "Model":
+        z = {n.id: n.z for r in self.rotors for n in r.nodes}
+        for seg in (s for r in self.rotors for s in r.segments):
+            seg._attach(z.get(seg.start), z.get(seg.end))
         if (info.context or {}).get("rotordtf_skip_checks"):
             return self
         errors, warnings = check_model_data(self.model_dump(by_alias=True))
