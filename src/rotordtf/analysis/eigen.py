@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..dtf.pieces import elements
 from ..dtf.system import System
 from . import nep, whirl
 from .functions import EigenFunction
@@ -137,12 +138,14 @@ def first_estimate(model) -> float:
     """A low frequency (rad/s) to start the search band from: 1e-3 × the lowest
     pinned–pinned bending frequency of any shaft section over its rotor's length."""
     best = np.inf
-    for rotor in model.rotors:
+    for el in elements(model):
+        rotor = model.rotors[el.rotor]
         length = max(n.z for n in rotor.nodes) - min(n.z for n in rotor.nodes)
-        for seg in rotor.segments:
-            mat = model.materials[seg.material]
-            if mat.rho > 0:
-                best = min(best, np.pi**2 / length**2 * np.sqrt(mat.E * seg.inertia / (mat.rho * seg.area)))
+        for piece in el.pieces:
+            sec = piece.sec if piece.kind == "uniform" else (
+                piece.section_at(piece.z0 + piece.length / 2) if piece.kind == "varying" else None)
+            if sec is not None and sec.rho_a > 0:
+                best = min(best, np.pi**2 / length**2 * np.sqrt(sec.ei / sec.rho_a))
     return 1e-3 * (best if np.isfinite(best) else 1.0)
 
 
