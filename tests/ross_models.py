@@ -54,9 +54,11 @@ __all__ = [
     "lateral_dofs",
     "synchronous_critical_speeds",
     "refine_with_run_modal",
+    "gyroscopic_frequencies",
     "shaft_disk_rotor",
     "shaft_disk_critical_speeds",
     "shaft_disk_convergence",
+    "shaft_disk_eigenfrequencies",
     "ross_converged_values",
     "dual_rotor",
     "dual_rotor_matrices",
@@ -302,6 +304,35 @@ def synchronous_critical_speeds(
     return out
 
 
+def gyroscopic_frequencies(rotor, speed: float, *, G: np.ndarray | None = None,
+                           pinned_nodes: Sequence[int] = ()) -> np.ndarray:
+    """All natural frequencies w > 0 (rad/s, sorted) of an undamped ROSS model at spin `speed`.
+
+    ``(s^2 M + s W G + K) q = 0`` with ``p = s q`` is ``s B z = A z`` with
+    ``B = [[K, 0], [0, M]]`` (symmetric positive definite) and
+    ``A = [[0, K], [-K, -W G]]`` (real skew), so ``s = j w`` with ``w`` the
+    eigenvalues of the Hermitian-definite pencil ``(-j A, B)``: ``eigh``, no
+    lost roots, ~1e-12 relative.  Needs K positive definite (bearings or
+    `pinned_nodes`; the free axial/torsional DOFs are dropped).  With
+    `pinned_nodes` the bearings are left out (``rotor.K0``), as in
+    :func:`synchronous_critical_speeds`.  Damping is ignored.
+    """
+    from scipy.linalg import eigh  # noqa: PLC0415
+
+    M = rotor.M(0)
+    Gm = rotor.G() if G is None else G
+    K = rotor.K0.copy() if pinned_nodes else rotor.K(0)
+    dofs = lateral_dofs(rotor, pinned_nodes)
+    _check_decoupled(rotor, M, Gm, K)
+    ix = np.ix_(dofs, dofs)
+    M, Gm, K = M[ix], Gm[ix], K[ix]
+    Z = np.zeros_like(K)
+    A = np.block([[Z, K], [-K, -float(speed) * Gm]])
+    B = np.block([[K, Z], [Z, M]])
+    w = eigh(-1j * A, B, eigvals_only=True)
+    return np.sort(w[w > 0])
+
+
 def refine_with_run_modal(rotor, guess: float, rel_bracket: float = 2e-3,
                           num_modes: int = 12) -> CriticalSpeed:
     """Find the critical speed near `guess` with ROSS's own ``run_modal`` only.
@@ -374,6 +405,13 @@ def shaft_disk_critical_speeds(
     if supports == "bearings":
         return synchronous_critical_speeds(rotor, max_speed)
     raise ValueError(f"supports must be 'pinned' or 'bearings', not {supports!r}")
+
+
+def shaft_disk_eigenfrequencies(n_el: int, speed: float, count: int = 8) -> np.ndarray:
+    """The `count` lowest natural frequencies (rad/s) of ROSS's shaft-disk model at spin
+    `speed`, exact pinned supports (:func:`gyroscopic_frequencies`)."""
+    rotor = shaft_disk_rotor(n_el)
+    return gyroscopic_frequencies(rotor, speed, pinned_nodes=(0, 2 * n_el))[:count]
 
 
 def shaft_disk_convergence(meshes: Sequence[int] = (1, 2, 4, 8, 16, 32),

@@ -277,3 +277,63 @@ def test_dual_rotor_unsymmetric_bearing_can_whirl_backward(ross):
     speeds = np.arange(50.0, 2001.0, 5.0)
     resp = rm.dual_rotor_unbalance_response(r, speeds)
     assert any(np.any(resp[p][1] < 0) for p in ("z7", "z4"))
+
+
+# --------------------------------------------------------------------------
+# rotordtf against ROSS (issue 2): ROSS converges to rotordtf as h -> 0
+# --------------------------------------------------------------------------
+
+SHAFT_DISK_YAML = Path(__file__).resolve().parents[1] / "models" / "paper" / "shaft_disk.yaml"
+
+
+@pytest.fixture(scope="module")
+def shaft_disk_model():
+    from rotordtf.model import load_model
+
+    return load_model(SHAFT_DISK_YAML)
+
+
+def test_ross_critical_speeds_converge_to_rotordtf(ross, shaft_disk_model, shaft_disk_table):
+    """ROSS's n = 1, 2, 4, 8, 16 critical speeds approach rotordtf's monotonically
+    (from above, h^4), the n = 16 gap is ROSS's own discretisation error, and
+    rotordtf equals the Richardson-extrapolated FEM limit to 1e-8 relative."""
+    from rotordtf.analysis.critical import critical_speeds
+
+    ours = critical_speeds(shaft_disk_model, max_speed=600.0)
+    assert ours.whirl == [w for _, w in rm.SHAFT_DISK_EXACT]
+    refs = rm.ross_converged_values()
+    assert len(ours.speeds) == len(refs) == 3
+    for k, (w, ref) in enumerate(zip(ours.speeds, refs)):
+        gap = [shaft_disk_table[n][k].speed - w for n in MESHES]
+        assert all(g > 0 for g in gap), gap  # FEM is stiffer: from above
+        assert all(a > b for a, b in zip(gap, gap[1:])), gap
+        assert [shaft_disk_table[n][k].whirl for n in MESHES] == [ours.whirl[k]] * len(MESHES)
+        # n = 16: ROSS - rotordtf is ROSS's discretisation error (estimated 2e-8..6e-8 rad/s)
+        assert gap[-1] <= 1.5 * ref.error_estimate, (gap[-1], ref.error_estimate)
+        # the extrapolated FEM limit is rotordtf's value
+        assert abs(w - ref.extrapolated) <= 3 * ref.extrapolated_error + 1e-10 * w
+        assert abs(w - ref.extrapolated) <= 1e-8 * w
+
+
+def test_ross_eigenvalues_converge_to_rotordtf(ross, shaft_disk_model):
+    """First 8 eigenvalues at 300 rad/s: ROSS (exact pinned supports, the
+    Hermitian gyroscopic pencil on its matrices) converges to rotordtf."""
+    from rotordtf.analysis.eigen import eigen
+
+    speed = 300.0
+    ours = eigen(shaft_disk_model, speed, modes=8)
+    lam = ours.eigenvalues
+    assert len(lam) == 8
+    assert np.all(np.abs(lam.real) <= 1e-12 * np.abs(lam))  # undamped: on the axis
+    w = lam.imag
+    table = {n: rm.shaft_disk_eigenfrequencies(n, speed, 8) for n in (*MESHES, 32)}
+    extrap = table[32] + (table[32] - table[16]) / 15.0
+    extrap_err = np.abs(extrap - (table[16] + (table[16] - table[8]) / 15.0))
+    for k in range(8):
+        gap = [table[n][k] - w[k] for n in MESHES]
+        assert all(g > 0 for g in gap), (k, gap)
+        assert all(a > b for a, b in zip(gap, gap[1:])), (k, gap)
+    # n = 16 error is the FEM's: ~1e-10 (modes 1-4) .. 3e-5 relative (mode 8)
+    np.testing.assert_array_less(np.abs(table[16] - w) / w, 5e-5)
+    np.testing.assert_array_less(np.abs(w - extrap), 3 * extrap_err + 1e-10 * w)
+    np.testing.assert_array_less(np.abs(w - extrap) / w, 1e-8)
