@@ -37,6 +37,7 @@ class Issue:
     related: tuple | None = None
     key: bool = False  # locate at the mapping key rather than the value
     loc: tuple[int, int] | None = None  # explicit (line, column), else from the path
+    source: str | None = None  # explicit file (with loc, the path is in that file), else the model file
 
 
 def format_path(path: tuple[Any, ...]) -> str:

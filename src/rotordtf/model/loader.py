@@ -19,9 +19,10 @@ from pydantic import BaseModel, ValidationError
 
 from .checks import check_model_data
 from .errors import Issue, ModelError, format_path
+from .include import Origins, resolve_includes
 from .schema import Model
 from .units import describe_value
-from .yamlio import Marks, read_yaml, yaml_error_location
+from .yamlio import read_yaml, yaml_error_location
 
 __all__ = ["load_model", "loads_model", "dump_model"]
 
@@ -44,7 +45,10 @@ def load_model(path: str | os.PathLike) -> Model:
         raise ModelError([f"{source}: not a UTF-8 text file (byte {exc.start}); "
                           "expected a YAML model file"]) from None
     model = loads_model(text, source)
-    model.sha256 = hashlib.sha256(raw).hexdigest()
+    digest = hashlib.sha256(raw)
+    for _, included in model._included:  # an included file changes the model too
+        digest.update(included)
+    model.sha256 = digest.hexdigest()
     return model
 
 
@@ -59,7 +63,9 @@ def loads_model(text: str, source: str = "<string>") -> Model:
         found = "an empty file" if data is None else describe_value(data)
         raise ModelError([_where(source, marks.locate(())) + "expected a mapping with name, "
                           f"materials and rotors at the top level; found {found}"])
-    issues = [Issue(p, m, loc=loc) for p, loc, m in dup_keys]
+    issues = [Issue(p, m, loc=loc, source=source) for p, loc, m in dup_keys]  # paths of this file
+    data, origins, included = resolve_includes(data, marks, source)
+    issues += included
     model = None
     try:
         model = Model.model_validate(data, context={"rotordtf_skip_checks": True})
@@ -68,9 +74,10 @@ def loads_model(text: str, source: str = "<string>") -> Model:
     errors, warnings = check_model_data(data)
     issues += errors
     if issues:
-        raise ModelError(_render(issues, source, marks))
+        raise ModelError(_render(issues, origins))
     model.source = source
-    model.warnings = _render(warnings, source, marks, prefix="warning: ")
+    model.warnings = _render(warnings, origins, prefix="warning: ")
+    model._included = origins.files
     return model
 
 
@@ -87,16 +94,25 @@ def _where(source: str, loc) -> str:
     return f"{source}:{loc[0]}:{loc[1]}: " if loc else f"{source}: "
 
 
-def _render(issues: list[Issue], source: str, marks: Marks, prefix: str = "") -> list[str]:
+def _render(issues: list[Issue], origins: Origins, prefix: str = "") -> list[str]:
+    """One message per issue, located in the file its entry came from, sorted
+    by file (the model file first) and line."""
     rows = []
     for n, issue in enumerate(issues):
-        loc = issue.loc or marks.locate(issue.path, key=issue.key)
+        if issue.source is not None:
+            source, path, loc = issue.source, issue.path, issue.loc
+        else:
+            source, path, loc = origins.locate(issue.path, key=issue.key)
+            loc = issue.loc or loc
         msg = issue.message
         if issue.related is not None:
-            rel = marks.locate(issue.related)
-            msg += f" (first at {format_path(issue.related)}" + (f", line {rel[0]})" if rel else ")")
-        rows.append(((loc or (0, 0)), n, _where(source, loc) + f"{format_path(issue.path)}: {prefix}{msg}"))
-    return [text for _, _, text in sorted(rows)]
+            rsource, rpath, rel = origins.locate(issue.related)
+            where = f", line {rel[0]}" if rel else ""
+            where = f", {rsource}:{rel[0]}" if rel and rsource != source else where
+            msg += f" (first at {format_path(rpath)}{where})"
+        order = (source != origins.main, source, loc or (0, 0), n)
+        rows.append((order, _where(source, loc) + f"{format_path(path)}: {prefix}{msg}"))
+    return [text for _, text in sorted(rows)]
 
 
 def _raw_at(data: Any, loc: tuple) -> tuple[bool, Any]:

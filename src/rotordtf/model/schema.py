@@ -121,6 +121,7 @@ class Model(_Base):
     _source: str | None = PrivateAttr(None)
     _sha256: str | None = PrivateAttr(None)
     _warnings: list[str] = PrivateAttr(default_factory=list)
+    _included: list[tuple[str, bytes]] = PrivateAttr(default_factory=list)  # (path, bytes) read by include:
 
     @model_validator(mode="after")
     def _cross_checks(self, info: ValidationInfo) -> "Model":
