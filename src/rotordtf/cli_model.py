@@ -1,0 +1,75 @@
+"""Model-file commands: `rotordtf validate MODEL` (check a file, print a summary;
+exit 0, or 2 with every located error) and `rotordtf schema` (JSON Schema of
+the model format on stdout)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.table import Table
+
+RPM = 60 / (2 * 3.141592653589793)
+
+
+def validate(
+    model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file (YAML)."),
+    speed: Optional[str] = typer.Option(
+        None, "--speed", "-s",
+        help="Reference speed for the rotor speeds (rad/s or '10000 rpm'). Default: operating max, if given."),
+):
+    """Check a model file and summarise it: counts, masses, rotor speeds (exit 0, or 2 on errors)."""
+    from .cli import console, load, quantity
+    from .model.summary import model_summary
+
+    model = load(model_path)
+    w = quantity(speed, "rad/s", "--speed")
+    if w is None and model.operating is not None:
+        w = model.operating.max
+    info = model_summary(model, w)
+    c = info["counts"]
+    kinds = ", ".join(f"{n} {k}" for k, n in sorted(info["segment_kinds"].items()))
+    thick = f" ({info['thick_disks']} thick)" if info["thick_disks"] else ""
+    console.print(f"[bold green]ok[/] {model_path}: model '{model.name}'", highlight=False)
+    table = Table(show_header=False, box=None, pad_edge=False)
+    table.add_column(style="bold")
+    table.add_column()
+    for label, value in (
+        ("rotors", c["rotors"]), ("nodes", c["nodes"]), ("segments", f"{c['segments']} ({kinds})"),
+        ("disks", f"{c['disks']}{thick}"), ("bearings", c["bearings"]),
+        ("intershaft bearings", c["intershaft_bearings"]), ("pinned supports", c["supports"]),
+        ("materials", c["materials"]), ("total mass", f"{info['total_mass']:.6g} kg"),
+    ):
+        table.add_row(label, str(value))
+    if model.operating is not None:
+        op = model.operating
+        table.add_row("operating", f"{op.min:.6g}..{op.max:.6g} rad/s ({op.min * RPM:.6g}..{op.max * RPM:.6g} rpm)")
+    console.print(table)
+    ref = "Ω" if w is None else f"Ω = {w:.6g} rad/s ({w * RPM:.6g} rpm)"
+    rotors = Table(title=f"rotors at reference speed {ref}")
+    for col in ("rotor", "ratio", "nodes", "segments", "z (m)", "mass (kg)", "speed"):
+        rotors.add_column(col, justify="left" if col in ("rotor", "z (m)", "speed") else "right",
+                          no_wrap=col in ("rotor", "z (m)", "mass (kg)"))
+    for r in info["rotors"]:
+        sp = r["speed"]
+        rotors.add_row(r["name"], f"{r['ratio']:.6g}", str(r["nodes"]), str(r["segments"]),
+                       f"{r['z_min']:.6g}..{r['z_max']:.6g}", f"{r['mass']:.6g}",
+                       f"{r['ratio']:.6g} Ω" if sp is None else f"{sp:.6g} rad/s ({sp * RPM:.6g} rpm)")
+    console.print(rotors)
+    if model.warnings:
+        console.print(f"[yellow]{len(model.warnings)} warning(s)[/] (listed above)")
+
+
+def schema():
+    """Print the JSON Schema of the model file format (for editors)."""
+    from .model.jsonschema import json_schema
+
+    typer.echo(json.dumps(json_schema(), indent=2, ensure_ascii=False))
+
+
+def register(app: typer.Typer) -> None:
+    """Add `validate` and `schema` to the command line."""
+    app.command("validate")(validate)
+    app.command("schema")(schema)
