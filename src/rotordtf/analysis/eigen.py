@@ -130,7 +130,7 @@ def rigid_body_count(fn: EigenFunction, radius: float) -> int:
     A rigid-body mode makes ``M`` grow like ``s²`` (a double zero at 0), so
     ``count // 2`` modes; found by the argument principle on a small circle.
     """
-    _, _, logs = nep.beyn(fn, 0.0, radius, 0, points=16)
+    logs = nep.circle_samples(fn, 0.0, radius, points=16)[2]
     return nep.circle_count(fn, 0.0, radius, logs) // 2
 
 

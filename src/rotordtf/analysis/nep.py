@@ -222,24 +222,28 @@ def circle_count(fn: MatrixFunction, center: complex, radius: float, f0: np.ndar
     raise SearchFailed("circle count did not converge")
 
 
-def beyn(fn: MatrixFunction, center: complex, radius: float, rank: int,
-         points: int = 64, rng=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def circle_samples(fn: MatrixFunction, center: complex, radius: float, points: int = 64):
+    """LU factors and log det M at ``points`` equispaced points of a circle."""
+    w = np.exp(2j * np.pi * np.arange(points) / points)
+    lus = fn.factors(center + radius * w)
+    return w, lus, np.array([lu.logdet() for lu in lus])
+
+
+def beyn(fn: MatrixFunction, center: complex, radius: float, rank: int, samples=None,
+         rng=None) -> tuple[np.ndarray, np.ndarray]:
     """Beyn's method (two moments, block Hankel) on a circle.
 
-    Returns the ``rank`` eigenvalue estimates, their vectors (n × rank) and
-    the log det samples on the circle (for counting).
+    ``samples`` are ``circle_samples`` of that circle (computed if None).
+    Returns the ``rank`` eigenvalue estimates and their vectors (n × rank).
     """
     rng = np.random.default_rng(12345) if rng is None else rng
     n = fn.n
+    if rank == 0:
+        return np.empty(0, complex), np.empty((n, 0), complex)
+    w, lus, _ = circle_samples(fn, center, radius) if samples is None else samples
+    points = len(w)
     cols = max(1, (rank + 1) // 2) + 2
     probe = rng.standard_normal((n, cols)) + 1j * rng.standard_normal((n, cols))
-    theta = 2 * np.pi * np.arange(points) / points
-    w = np.exp(1j * theta)
-    z = center + radius * w
-    lus = fn.factors(z)
-    logs = np.array([lu.logdet() for lu in lus])
-    if rank == 0:
-        return np.empty(0, complex), np.empty((n, 0), complex), logs
     sol = np.stack([lu.solve(probe) for lu in lus])  # (points, n, cols)
     moments = [np.tensordot(w ** (p + 1), sol, axes=(0, 0)) / points for p in range(4)]
     h0 = np.block([[moments[0], moments[1]], [moments[1], moments[2]]])
@@ -250,7 +254,7 @@ def beyn(fn: MatrixFunction, center: complex, radius: float, rank: int,
     lam, y = np.linalg.eig(b)
     vec = u[:n] @ y
     vec /= np.linalg.norm(vec, axis=0, keepdims=True)
-    return center + radius * lam, vec, logs
+    return center + radius * lam, vec
 
 
 def newton(fn: MatrixFunction, z: complex, x: np.ndarray, tol: float = 1e-15,
@@ -309,14 +313,14 @@ def solve_box(fn: MatrixFunction, box: Box, count: int) -> list[Zero] | None:
     """The ``count`` zeros of a small box, or None if they could not be resolved."""
     center = box.center
     radius = 0.5 * abs(complex(box.width, box.height)) * 1.15
-    _, _, logs = beyn(fn, center, radius, 0)
+    samples = circle_samples(fn, center, radius)
     try:
-        m = circle_count(fn, center, radius, logs)
+        m = circle_count(fn, center, radius, samples[2])
     except (RootOnContour, SearchFailed):
         return None
     if m > count + 8:
         return None
-    est, vecs, _ = beyn(fn, center, radius, m)
+    est, vecs = beyn(fn, center, radius, m, samples)
     polished = []
     for k in range(len(est)):
         z, _ = newton(fn, complex(est[k]), vecs[:, k])
@@ -330,17 +334,19 @@ def solve_box(fn: MatrixFunction, box: Box, count: int) -> list[Zero] | None:
         zeros.append(Zero(z, len(g), np.empty((fn.n, 0))))
     if sum(zr.multiplicity for zr in zeros) != count:
         return None
-    # verify every multiplicity on a small circle of its own: two estimates
-    # polished onto one simple zero (while another zero went unfound) fail here
+    # distinct simple zeros numbering the box's count are certain (argument
+    # principle); a multiple one is re-counted on a small circle of its own,
+    # which catches two estimates polished onto one simple zero
     for zr in zeros:
-        others = [abs(o.z - zr.z) for o in zeros if o is not zr]
-        r = min([1e-5 * radius] + [d / 3 for d in others])
-        try:
-            _, _, lg = beyn(fn, zr.z, r, 0, points=16)
-            if circle_count(fn, zr.z, r, lg) != zr.multiplicity:
+        if zr.multiplicity > 1:
+            others = [abs(o.z - zr.z) for o in zeros if o is not zr]
+            r = min([1e-5 * radius] + [d / 3 for d in others])
+            try:
+                lg = circle_samples(fn, zr.z, r, points=16)[2]
+                if circle_count(fn, zr.z, r, lg) != zr.multiplicity:
+                    return None
+            except (RootOnContour, SearchFailed):
                 return None
-        except (RootOnContour, SearchFailed):
-            return None
         zr.vectors, zr.residual = null_space(fn, zr.z, zr.multiplicity)
     return zeros
 
