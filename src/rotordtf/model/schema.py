@@ -15,6 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, 
 from .checks import check_model_data
 from .disks import Disk
 from .errors import format_path
+from .loads import HarmonicForce, Unbalance
 from .segments import Ident, Integration, ProfilePoint, Ref, Segment, Step, fail as _fail
 from .units import (Damping, Length, NonNegativeAngularSpeed, NonNegativeDensity,
                     PositiveModulus, Stiffness, quantity)
@@ -117,6 +118,8 @@ class Model(_Base):
     intershaft_bearings: list[InterShaftBearing] = []
     supports: list[Support] = []
     operating: Operating | None = None
+    unbalances: list[Unbalance] = []
+    forces: list[HarmonicForce] = []
 
     _source: str | None = PrivateAttr(None)
     _sha256: str | None = PrivateAttr(None)
