@@ -184,3 +184,15 @@ def test_bending_moment_inside_a_mode():
     for st in states:
         u, v, mx, my = st[0], st[2], st[5], st[7]
         np.testing.assert_allclose([my, mx], [ei * k**2 * u, -ei * k**2 * v], atol=1e-8 * ei * k**2)
+
+
+def test_fibre_geometry_of_stepped_and_tapered_shafts():
+    from rotordtf.dtf.system import System
+
+    stepped = System(loads_model(STEPPED), 100.0)
+    c, i = stepped.fibre_at(0, 0.35)
+    assert c == pytest.approx(0.035) and i == pytest.approx(np.pi / 64 * (0.07**4 - 0.02**4))
+    taper = System(tapered(), 10.0)
+    c, i = taper.fibre_at(0, 0.225)  # half-way down shaft A: d = 0.06
+    assert c == pytest.approx(0.03) and i == pytest.approx(np.pi / 64 * 0.06**4)
+    assert taper.fibre_at(0, 0.5) is None  # inside the rigid disk

@@ -39,6 +39,8 @@ class Piece:
     steps: int | None = None  #: integration steps over the whole piece (None: by tolerance)
     tol: float = TAPER_TOL
     body: RigidBody | None = None
+    #: outer-fibre distance c (m) and second moment I (m⁴) at z, None where unknown (A, I given)
+    fibre: Callable[[float], tuple[float, float]] | None = None
 
 
 @dataclass(frozen=True)
@@ -77,16 +79,23 @@ def _segment_pieces(model, seg, z0: float, z1: float) -> list[Piece]:
             a, i = circular(float(do[0]), float(di[0]))
             return section(mat, a, i, seg.beam)
 
+        def fibre(z, seg=seg):
+            do, di = seg.diameters_at(np.array([z]))
+            return float(do[0]) / 2, float(circular(float(do[0]), float(di[0]))[1])
+
         integ = getattr(seg, "integration", None)
         method = getattr(integ, "method", None) or "magnus"
         steps = getattr(integ, "steps", None)
         tol = getattr(integ, "tol", None) or TAPER_TOL
-        return [Piece(z0, z1 - z0, "varying", section_at=section_at, method=method, steps=steps, tol=tol)]
+        return [Piece(z0, z1 - z0, "varying", section_at=section_at, method=method, steps=steps, tol=tol,
+                      fibre=fibre)]
     parts = seg.sections() if hasattr(seg, "sections") else [(z1 - z0, seg.area, seg.inertia)]
+    outer = [getattr(st, "d_outer", None) for st in seg.steps] if getattr(seg, "steps", None) else [seg.d_outer]
     pieces, z = [], z0
     for k, (length, area, inertia) in enumerate(parts):
         end = z1 if k == len(parts) - 1 else z + length
-        pieces.append(Piece(z, end - z, "uniform", sec=section(mat, area, inertia, seg.beam)))
+        fib = None if outer[k] is None else (lambda _z, c=outer[k] / 2, i=inertia: (c, i))
+        pieces.append(Piece(z, end - z, "uniform", sec=section(mat, area, inertia, seg.beam), fibre=fib))
         z = end
     return pieces
 

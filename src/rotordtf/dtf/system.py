@@ -373,6 +373,12 @@ class System:
             raise ValueError(f"no shaft of rotor {rotor} at z = {z} m")
         return best
 
+    def fibre_at(self, rotor: int, z: float) -> tuple[float, float] | None:
+        """Outer-fibre distance c (m) and second moment I (m⁴) of the shaft at ``z``,
+        None inside rigid parts or where the section was given by A and I only."""
+        piece = self.span_at(rotor, z).piece
+        return None if piece.fibre is None else piece.fibre(z)
+
     def state_at(self, x_full: np.ndarray, s: complex, speed: float, rotor: int, z: float) -> np.ndarray:
         """Physical state [u, θx, v, θy, Fx, Mx, Fy, My] inside a shaft at ``z`` (exact
         for uniform and rigid spans; to the integrator's order inside tapered ones)."""
