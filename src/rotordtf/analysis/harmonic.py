@@ -1,0 +1,545 @@
+"""Harmonic response on the exact ``K(s)``: unbalance sweeps, orbits, frequency response.
+
+Everything is solved at ``s = jω`` on the scaled pole-free system of
+``dtf.system`` (``M x = b``, one banded LU per point), so the response is
+exact at the nodes and, through the segment transfer matrices, at every
+point inside a shaft.
+
+Conventions (method.md §6, conventions.md):
+
+- complex amplitudes ``u(t) = Re(X e^{jωt})``, ``v(t) = Re(Y e^{jωt})``;
+- an **excitation** is a set of loads sharing one frequency law ``ω(Ω)``:
+  unbalances turn at the speed of their rotor (``ω = ratio_k Ω``), forces at
+  ``order ×`` a rotor's (or the reference) speed, or at a fixed frequency.
+  Loads of different frequency laws are separate excitations, reported
+  separately (their sum is only a time signal);
+- the orbit is an ellipse: with ``rf = (X + jY)/2`` and ``rb = (X − jY)/2``,
+  ``u + jv = rf e^{jωt} + conj(rb) e^{−jωt}``, so ``major = |rf| + |rb|``
+  (the response amplitude ``Am``), ``minor = ||rf| − |rb||`` and
+  ``tilt = (arg rf − arg rb)/2`` (the angle of the major axis from x).
+  These are the singular values of ``[[Re X, −Im X], [Re Y, −Im Y]]``;
+- whirl: ``Im(X conj Y)`` signed by the sense of the motion (``sign ω``)
+  and of the reference rotor's spin: ``> 0`` forward.  The indicator is
+  ``2 Im(X conj Y)/(|X|² + |Y|²)`` in ``[−1, 1]`` (``analysis.whirl``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+import scipy.optimize
+
+from ..dtf import banded
+from ..dtf.system import System
+from . import api684, whirl
+from .locations import Location
+
+__all__ = ["Excitation", "excitations", "Ellipse", "ellipse", "Peak", "SweepResponse",
+           "UnbalanceResult", "MomentProfile", "unbalance", "OrbitResult", "orbit",
+           "FrfResult", "frf", "frf_sense", "unit_force", "DIRECTIONS", "Sweeper"]
+
+#: points per chunk of banded matrices evaluated together (memory bound)
+CHUNK = 32
+RPM = 60 / (2 * math.pi)
+DIRECTIONS = ("x", "y", "forward", "backward")
+
+
+# ------------------------------------------------------------------ loads
+@dataclass
+class Excitation:
+    """Loads sharing one frequency law: ``ω = ratio Ω`` (``ratio`` set) or a fixed ``frequency``."""
+
+    label: str
+    ratio: float | None = None
+    frequency: float | None = None
+    unbalances: list = field(default_factory=list)
+    forces: list = field(default_factory=list)
+
+    def omega(self, speed) -> np.ndarray:
+        speed = np.asarray(speed, float)
+        if self.ratio is not None:
+            return self.ratio * speed
+        return np.full(speed.shape, float(self.frequency))
+
+    def rhs(self, system: System, speed) -> np.ndarray:
+        """Scaled right-hand sides at each reference speed: (n_speeds, n)."""
+        speed = np.atleast_1d(np.asarray(speed, float))
+        w = self.omega(speed)
+        out = np.zeros((len(speed), system.n), complex)
+        for ub in self.unbalances:
+            base = system.load_vector(ub.node, ub.me * np.exp(1j * ub.phase_rad) * np.array([1, 0, -1j, 0]))
+            out += (w * w)[:, None] * base[None, :]
+        for f in self.forces:
+            base = system.load_vector(f.node, f.amplitudes())
+            scale = (np.abs(w) / f.ref_frequency) ** f.power if f.power else np.ones_like(w)
+            out += scale[:, None] * base[None, :]
+        return out
+
+
+def _ratio_key(r: float) -> float:
+    return float(f"{r:.12g}")
+
+
+def excitations(model, unbalances=None, forces=None) -> list[Excitation]:
+    """The model's harmonic loads grouped by frequency law (speed-tied first, by ratio)."""
+    unbalances = model.unbalances if unbalances is None else unbalances
+    forces = getattr(model, "forces", []) if forces is None else forces
+    names = {r.name: r.ratio for r in model.rotors}
+    groups: dict[tuple, Excitation] = {}
+
+    def group(key: tuple) -> Excitation:
+        if key not in groups:
+            if key[0] == "ratio":
+                r = key[1]
+                rot = [n for n, q in names.items() if _ratio_key(q) == r]
+                label = f"{r:g}x" + (f" ({'/'.join(rot)})" if rot else "")
+                groups[key] = Excitation(label, ratio=r)
+            else:
+                groups[key] = Excitation(f"fixed {key[1]:.6g} rad/s", frequency=key[1])
+        return groups[key]
+
+    for ub in unbalances:
+        group(("ratio", _ratio_key(model.rotors[model.node_rotor(ub.node)].ratio))).unbalances.append(ub)
+    for f in forces:
+        if f.frequency is not None:
+            group(("fixed", float(f.frequency))).forces.append(f)
+        else:
+            r = f.order * (names[f.rotor] if f.rotor is not None else 1.0)
+            group(("ratio", _ratio_key(r))).forces.append(f)
+    keys = sorted(groups, key=lambda k: (k[0] != "ratio", k[1]))
+    return [groups[k] for k in keys]
+
+
+def unit_force(direction: str, sense: float = 1.0) -> np.ndarray:
+    """``[Fx, Mx, Fy, My]`` of a unit harmonic force: ``x``, ``y``, or a unit force
+    rotating ``forward`` (``fx = cos ωt, fy = sin ωt`` for a +z spin: ``[1, −j]``)
+    or ``backward`` (``[1, +j]``); ``sense`` −1 mirrors for a reference rotor spinning about −z."""
+    return {"x": np.array([1, 0, 0, 0], complex), "y": np.array([0, 0, 1, 0], complex),
+            "forward": np.array([1, 0, -1j * sense, 0], complex),
+            "backward": np.array([1, 0, 1j * sense, 0], complex)}[direction]
+
+
+# ---------------------------------------------------------------- ellipse
+@dataclass
+class Ellipse:
+    """Orbit ellipse(s) of complex amplitudes ``X, Y`` (arrays broadcast)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    major: np.ndarray  #: m (= Am)
+    minor: np.ndarray  #: m
+    tilt: np.ndarray  #: rad, angle of the major axis from x, in (−π/2, π/2]
+    indicator: np.ndarray  #: signed whirl indicator in [−1, 1] (> 0 forward)
+    forward: np.ndarray  #: complex forward component rf (relative to the spin)
+    backward: np.ndarray  #: complex backward component rb
+
+    @property
+    def whirl(self) -> np.ndarray:
+        return np.vectorize(whirl.word, otypes=[object])(self.indicator)
+
+
+def ellipse(x, y, sense=1.0) -> Ellipse:
+    """Ellipse of ``u = Re(X e^{jωt})``, ``v = Re(Y e^{jωt})``; ``sense`` = sign(ω) × the
+    reference rotor's spin sense (±1, broadcasts)."""
+    x, y = np.asarray(x, complex), np.asarray(y, complex)
+    sense = np.asarray(sense, float)
+    rf, rb = (x + 1j * y) / 2, (x - 1j * y) / 2
+    major = np.abs(rf) + np.abs(rb)
+    minor = np.abs(np.abs(rf) - np.abs(rb))
+    tilt = (np.angle(rf) - np.angle(rb)) / 2
+    tilt = np.where(tilt > np.pi / 2, tilt - np.pi, tilt)
+    tilt = np.where(tilt <= -np.pi / 2, tilt + np.pi, tilt)
+    ind = sense * whirl.indicator(x, y)
+    fw = np.where(sense > 0, rf, rb)
+    bw = np.where(sense > 0, rb, rf)
+    return Ellipse(x, y, major, minor, tilt, ind, fw, bw)
+
+
+def spin_sense(model, speed) -> np.ndarray:
+    """±1: the reference rotor's spin sense about +z (+1 at zero speed)."""
+    s = np.sign(model.rotors[0].ratio * np.asarray(speed, float))
+    return np.where(s == 0, 1.0, s)
+
+
+def _motion_sense(model, w, speed) -> np.ndarray:
+    sw = np.sign(np.asarray(w, float))
+    return np.where(sw == 0, 1.0, sw) * spin_sense(model, speed)
+
+
+# ---------------------------------------------------------------- solving
+class Sweeper:
+    """Solves one System for many (s, speed, rhs) points and samples locations."""
+
+    def __init__(self, system: System, locations: list[Location]):
+        self.system = system
+        self.locations = locations
+
+    def solve(self, s: np.ndarray, speed: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """Physical full vectors for each point: (npts, nfull); rhs (npts, n)."""
+        sysm = self.system
+        s = np.atleast_1d(np.asarray(s, complex))
+        speed = np.broadcast_to(np.asarray(speed, float), s.shape)
+        xs = np.empty((len(s), sysm.n), complex)
+        for a in range(0, len(s), CHUNK):
+            ab = sysm.band(s[a:a + CHUNK], speed[a:a + CHUNK])
+            for i in range(len(ab)):
+                lu = banded.factor(ab[i], sysm.kl, sysm.ku)
+                xs[a + i] = lu.solve(rhs[a + i])
+        return sysm.unscale(xs)
+
+    def sample(self, x_full: np.ndarray, s: np.ndarray, speed: np.ndarray) -> np.ndarray:
+        """``[u, θx, v, θy]`` at every location: (npts, nloc, 4)."""
+        sysm = self.system
+        out = np.empty((len(x_full), len(self.locations), 4), complex)
+        for j, loc in enumerate(self.locations):
+            if loc.node is not None:
+                out[:, j] = sysm.node_displacement(x_full, loc.node)
+            else:
+                for i in range(len(x_full)):
+                    out[i, j] = sysm.state_at(x_full[i], complex(s[i]), float(speed[i]), loc.rotor, loc.z)[:4]
+        return out
+
+    def response(self, s, speed, rhs) -> np.ndarray:
+        s = np.atleast_1d(np.asarray(s, complex))
+        speed = np.broadcast_to(np.asarray(speed, float), s.shape)
+        return self.sample(self.solve(s, speed, rhs), s, speed)
+
+
+# ------------------------------------------------------------------ peaks
+@dataclass
+class Peak:
+    """A local maximum of ``Am`` refined beyond the grid, with API 684 figures."""
+
+    excitation: str
+    location: str
+    speed: float  #: reference speed (rad/s) of the peak (or frequency, for frf)
+    amplitude: float  #: Am at the peak (m, or m/N for frf)
+    whirl: str
+    whirl_indicator: float
+    n1: float | None  #: lower half-power speed (rad/s)
+    n2: float | None  #: upper half-power speed
+    af: float | None  #: amplification factor Nc/(N2 − N1), None if unknown
+    af_note: str
+    margin: api684.Margin | None = None
+
+
+def find_peaks(grid: np.ndarray, am: np.ndarray, fn, *, label: str, location: str,
+               sense_fn) -> tuple[list[Peak], list[str]]:
+    """Grid maxima of ``am`` refined by bounded Brent on the exact ``fn(v) -> (Am, X, Y)``.
+
+    Half-power points are refined by ``brentq`` on ``Am − Am_peak/√2``.
+    """
+    peaks, notes = [], []
+    n = len(grid)
+    idx = [i for i in range(1, n - 1) if am[i] > am[i - 1] and am[i] >= am[i + 1] and am[i] > 0]
+    for i in idx:
+        lo, hi = grid[i - 1], grid[i + 1]
+        res = scipy.optimize.minimize_scalar(lambda v: -fn(v)[0], bounds=(lo, hi), method="bounded",
+                                             options={"xatol": 1e-10 * max(abs(hi), 1.0)})
+        nc = float(res.x)
+        top, xx, yy = fn(nc)
+        if top < am[i]:  # the grid point itself is higher (flat top): keep it
+            nc, (top, xx, yy) = float(grid[i]), fn(grid[i])
+        ell = ellipse(xx, yy, sense_fn(nc))
+        level = top / math.sqrt(2)
+        half, why = [], []
+        for side in (-1, 1):
+            j = i + side
+            while 0 <= j < n and am[j] >= level:
+                j += side
+            if not 0 <= j < n:
+                half.append(None)
+                edge = "start" if side < 0 else "end"
+                why.append(f"the {'lower' if side < 0 else 'upper'} half-power point lies beyond "
+                           f"the sweep {edge} ({grid[0 if side < 0 else -1]:.6g} rad/s)")
+                continue
+            a, b = (grid[j], nc) if abs(j - i) == 1 else (grid[j], grid[j - side])
+            try:
+                half.append(float(scipy.optimize.brentq(lambda v: fn(v)[0] - level, min(a, b), max(a, b),
+                                                        xtol=1e-12 * max(abs(nc), 1.0))))
+            except ValueError:
+                half.append(None)
+                why.append("a half-power point could not be bracketed")
+        n1, n2 = half
+        if n1 is not None and n2 is not None and n2 > n1:
+            af, note = nc / (n2 - n1), "half-power method"
+        else:
+            af, note = None, "unknown: " + "; ".join(why)
+        peaks.append(Peak(label, location, nc, float(top), whirl.word(float(ell.indicator)),
+                          float(ell.indicator), n1, n2, af, note))
+    if n > 1 and am[0] > am[1]:
+        notes.append(f"{label} at {location}: Am is largest at the sweep start; a peak may lie below it")
+    if n > 1 and am[-1] > am[-2]:
+        notes.append(f"{label} at {location}: Am still rises at the sweep end "
+                     f"({grid[-1]:.6g} rad/s); a peak may lie beyond it")
+    return peaks, notes
+
+
+# --------------------------------------------------------------- unbalance
+@dataclass
+class SweepResponse:
+    """Response to one excitation over the speed grid, at every location."""
+
+    excitation: Excitation
+    speeds: np.ndarray  #: reference speeds Ω (rad/s)
+    freqs: np.ndarray  #: excitation frequency ω(Ω) (rad/s)
+    locations: list[Location]
+    disp: np.ndarray  #: (n_speeds, n_loc, 4) complex [u, θx, v, θy]
+    ellipse: Ellipse  #: arrays (n_speeds, n_loc)
+    peaks: list[Peak]
+
+
+@dataclass
+class MomentProfile:
+    """Bending moment (and stress) along one rotor at one speed for one excitation."""
+
+    excitation: str
+    speed: float
+    rotor: str
+    segment: list[str]
+    z: np.ndarray  #: m
+    moment: np.ndarray  #: N·m, major semi-axis of the (Mx, My) ellipse
+    stress: np.ndarray  #: Pa, moment × (d_outer/2)/I; NaN where the diameter is not known
+
+
+@dataclass
+class UnbalanceResult:
+    speeds: np.ndarray
+    responses: list[SweepResponse]
+    moments: list[MomentProfile]
+    operating: tuple[float, float] | None
+    system: System = field(repr=False)
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def peaks(self) -> list[Peak]:
+        return [p for r in self.responses for p in r.peaks]
+
+
+def _system_for(model, max_w: float, max_speed: float) -> System:
+    rmax = max(abs(r.ratio) for r in model.rotors)
+    return System(model, 1.05 * max(max_w, 1e-9), 1.05 * rmax * max_speed)
+
+
+def _exc_fn(sweeper: Sweeper, exc: Excitation, j: int):
+    """Exact ``Ω -> (Am, X, Y)`` at location ``j`` for excitation ``exc``."""
+    def fn(v):
+        v = float(v)
+        d = sweeper.response(np.array([1j * exc.omega(v)]), np.array([v]), exc.rhs(sweeper.system, [v]))[0, j]
+        e = ellipse(d[0], d[2])
+        return float(e.major), d[0], d[2]
+    return fn
+
+
+def moment_profiles(system: System, model, exc: Excitation, speed: float,
+                    points_per_segment: int = 21) -> list[MomentProfile]:
+    """Bending moment amplitude and stress along every rotor (exact, inside segments)."""
+    w = float(exc.omega(speed))
+    s = 1j * w
+    x = Sweeper(system, []).solve(np.array([s]), np.array([speed]), exc.rhs(system, [speed]))[0]
+    out = []
+    for ri, rotor in enumerate(model.rotors):
+        zn = {n.id: n.z for n in rotor.nodes}
+        zs, segs, mom, stress = [], [], [], []
+        for seg in sorted(rotor.segments, key=lambda g: zn[g.start]):
+            z0, z1 = zn[seg.start], zn[seg.end]
+            zz = np.linspace(z0, z1, points_per_segment)
+            # the end point belongs to this segment: step just inside so the state is the left limit
+            states = np.array([system.state_at(x, s, speed, ri, min(z, z1)) for z in zz])
+            e = ellipse(states[:, 5], states[:, 7])  # (Mx, My): same ellipse algebra
+            d_outer = getattr(seg, "d_outer", None)
+            inertia = getattr(seg, "inertia", None)
+            if d_outer is not None and inertia:
+                sig = e.major * (d_outer / 2) / inertia
+            else:
+                sig = np.full(len(zz), np.nan)
+            zs.append(zz)
+            segs += [seg.id] * len(zz)
+            mom.append(e.major)
+            stress.append(sig)
+        out.append(MomentProfile(exc.label, float(speed), rotor.name, segs, np.concatenate(zs),
+                                 np.concatenate(mom), np.concatenate(stress)))
+    return out
+
+
+def unbalance(model, speeds: np.ndarray, locations: list[Location], *, unbalances=None, forces=None,
+              moment_speeds=None, refine: bool = True) -> UnbalanceResult:
+    """Steady-state response vs reference speed to every speed-tied excitation of the model.
+
+    ``unbalances``/``forces`` replace the model's loads when given.
+    ``moment_speeds``: reference speeds (rad/s) for the bending-moment profiles;
+    ``None`` takes the distinct refined peak speeds.
+    """
+    speeds = np.asarray(speeds, float)
+    excs = excitations(model, unbalances, forces)
+    if not excs:
+        raise ValueError("the model has no unbalances or harmonic forces")
+    warnings: list[str] = []
+    max_w = max(float(np.max(np.abs(e.omega(speeds)))) for e in excs)
+    system = _system_for(model, max_w, float(np.max(np.abs(speeds))))
+    sweeper = Sweeper(system, locations)
+    responses = []
+    for exc in excs:
+        w = exc.omega(speeds)
+        disp = sweeper.response(1j * w, speeds, exc.rhs(system, speeds))
+        sense = _motion_sense(model, w, speeds)[:, None]
+        ell = ellipse(disp[..., 0], disp[..., 2], sense)
+        peaks = []
+        if refine and len(speeds) >= 3:
+            for j, loc in enumerate(locations):
+                p, notes = find_peaks(speeds, ell.major[:, j], _exc_fn(sweeper, exc, j), label=exc.label,
+                                      location=loc.label,
+                                      sense_fn=lambda v, exc=exc: _motion_sense(model, exc.omega(v), v))
+                peaks += p
+                warnings += notes
+        responses.append(SweepResponse(exc, speeds, w, locations, disp, ell, peaks))
+    op = None
+    if getattr(model, "operating", None) is not None:
+        op = (float(model.operating.min), float(model.operating.max))
+        for r in responses:
+            for p in r.peaks:
+                p.margin = api684.separation_margin(p.speed, p.af, *op)
+    elif any(r.peaks for r in responses):
+        warnings.append("no 'operating:' speed range in the model: API 684 separation margins not checked")
+    if moment_speeds is None:
+        moment_speeds = sorted({round(p.speed, 6) for r in responses for p in r.peaks})
+    moments = []
+    for v in moment_speeds:
+        for exc in excs:
+            moments += moment_profiles(system, model, exc, float(v))
+    if moments and all(np.all(np.isnan(m.stress)) for m in moments):
+        warnings.append("bending stress omitted: the segments give A and I, not diameters")
+    return UnbalanceResult(speeds, responses, moments, op, system, warnings)
+
+
+# ------------------------------------------------------------------ orbit
+@dataclass
+class OrbitResult:
+    speed: float
+    excitations: list[Excitation]
+    freqs: np.ndarray  #: excitation frequency of each excitation (rad/s)
+    locations: list[Location]
+    ellipses: list[Ellipse]  #: per excitation, arrays (n_loc,)
+    t: list[np.ndarray]  #: per excitation, times over one period (s)
+    points: list[np.ndarray]  #: per excitation, (n_loc, n_t, 2) x, y (m)
+    combined_t: np.ndarray | None = None  #: the sum of all excitations as a time signal
+    combined: np.ndarray | None = None  #: (n_loc, n_t, 2)
+    warnings: list[str] = field(default_factory=list)
+
+
+def _common_period(freqs: list[float]) -> float:
+    """A period of the sum of harmonics (rational ratios, small denominators) or 10 slowest periods."""
+    w = [abs(f) for f in freqs if f != 0]
+    base = min(w)
+    fr = [Fraction(x / base).limit_denominator(12) for x in w]
+    if all(abs(float(f) - x / base) < 1e-9 for f, x in zip(fr, w)):
+        den = math.lcm(*[f.denominator for f in fr])
+        return den * 2 * math.pi / base
+    return 10 * 2 * math.pi / base
+
+
+def orbit(model, speed: float, locations: list[Location], *, unbalances=None, forces=None,
+          points: int = 181) -> OrbitResult:
+    """Orbits at one reference speed: ellipse, whirl and points over one period per excitation."""
+    excs = excitations(model, unbalances, forces)
+    if not excs:
+        raise ValueError("the model has no unbalances or harmonic forces")
+    speed = float(speed)
+    freqs = np.array([float(e.omega(speed)) for e in excs])
+    system = _system_for(model, float(np.max(np.abs(freqs))), abs(speed))
+    sweeper = Sweeper(system, locations)
+    ells, ts, pts, warnings = [], [], [], []
+    for exc, w in zip(excs, freqs):
+        d = sweeper.response(np.array([1j * w]), np.array([speed]), exc.rhs(system, [speed]))[0]
+        ells.append(ellipse(d[:, 0], d[:, 2], _motion_sense(model, w, speed)))
+        if w == 0:
+            warnings.append(f"{exc.label}: zero frequency at this speed: a static deflection")
+            t = np.zeros(1)
+        else:
+            t = np.linspace(0, 2 * math.pi / abs(w), points)
+        ph = np.exp(1j * w * t)[None, :]
+        pts.append(np.stack([np.real(d[:, 0:1] * ph), np.real(d[:, 2:3] * ph)], -1))
+        ts.append(t)
+    ct = comb = None
+    if len(excs) > 1 and np.any(freqs != 0):
+        period = _common_period(list(freqs))
+        ct = np.linspace(0, period, max(points, int(points * period * np.max(np.abs(freqs)) / (2 * math.pi))))
+        comb = 0
+        for e, w in zip(ells, freqs):
+            ph = np.exp(1j * w * ct)[None, :]
+            comb = comb + np.stack([np.real(e.x[:, None] * ph), np.real(e.y[:, None] * ph)], -1)
+    return OrbitResult(speed, excs, freqs, locations, ells, ts, pts, ct, comb, warnings)
+
+
+# -------------------------------------------------------------------- frf
+@dataclass
+class FrfResult:
+    freqs: np.ndarray  #: rad/s
+    speeds: np.ndarray  #: reference speed at each frequency (rad/s)
+    node: str
+    direction: str
+    synchronous: bool
+    locations: list[Location]
+    disp: np.ndarray  #: (n_freq, n_loc, 4) receptance per unit force, m/N (rad/N)
+    ellipse: Ellipse  #: arrays (n_freq, n_loc)
+    peaks: list[Peak]
+    warnings: list[str] = field(default_factory=list)
+
+
+def frf_sense(model, freqs, speed: float, synchronous: bool) -> np.ndarray:
+    """±1 per frequency: sign(ω) × the reference rotor's spin sense (spin 0 counts as +)."""
+    freqs = np.asarray(freqs, float)
+    r0 = 1.0 if model.rotors[0].ratio > 0 else -1.0
+    if synchronous:
+        return np.full(freqs.shape, r0)
+    motion = np.where(freqs < 0, -1.0, 1.0)
+    return motion * r0 * (-1.0 if speed < 0 else 1.0)
+
+
+def frf(model, freqs: np.ndarray, node: str, direction: str, locations: list[Location], *,
+        speed: float = 0.0, synchronous: bool = False, refine: bool = True) -> FrfResult:
+    """Receptance to a unit harmonic force at ``node`` (``direction`` in DIRECTIONS).
+
+    The spin is held at ``speed`` or, with ``synchronous``, equal to the frequency.
+    ``forward``/``backward``: a unit force rotating with/against the reference
+    rotor's spin.  Peaks of the orbit's major semi-axis are refined beyond the grid.
+    """
+    if direction not in DIRECTIONS:
+        raise ValueError(f"direction must be one of {', '.join(DIRECTIONS)}")
+    freqs = np.asarray(freqs, float)
+    speed = float(speed)
+    speeds = freqs.copy() if synchronous else np.full(freqs.shape, speed)
+    system = _system_for(model, float(np.max(np.abs(freqs))), float(np.max(np.abs(speeds))))
+    sweeper = Sweeper(system, locations)
+    ex = system.load_vector(node, unit_force("x"))
+    ey = system.load_vector(node, unit_force("y"))
+
+    def solve(w):
+        w = np.atleast_1d(np.asarray(w, float))
+        v = w.copy() if synchronous else np.full(w.shape, speed)
+        sg = frf_sense(model, w, speed, synchronous)
+        if direction == "x":
+            rhs = np.broadcast_to(ex, (len(w), system.n))
+        elif direction == "y":
+            rhs = np.broadcast_to(ey, (len(w), system.n))
+        else:
+            sign = -1j if direction == "forward" else 1j
+            rhs = ex[None, :] + sign * sg[:, None] * ey[None, :]
+        return sweeper.response(1j * w, v, np.array(rhs)), sg
+
+    disp, sg = solve(freqs)
+    ell = ellipse(disp[..., 0], disp[..., 2], sg[:, None])
+    peaks, warnings = [], []
+    if refine and len(freqs) >= 3:
+        for j, loc in enumerate(locations):
+            def fn(w, j=j):
+                d = solve(w)[0][0, j]
+                return float(ellipse(d[0], d[2]).major), d[0], d[2]
+            p, notes = find_peaks(freqs, ell.major[:, j], fn, label=f"{node}:{direction}", location=loc.label,
+                                  sense_fn=lambda w: frf_sense(model, w, speed, synchronous))
+            peaks += p
+            warnings += notes
+    return FrfResult(freqs, speeds, node, direction, synchronous, locations, disp, ell, peaks, warnings)
