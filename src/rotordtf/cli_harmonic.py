@@ -1,0 +1,252 @@
+"""Harmonic-response commands: ``unbalance``, ``orbit``, ``frf`` (thin: parse → analysis → report)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+from rich.table import Table
+
+from .cli import console, err_console, fail, load, out_dir, quantity
+
+RPM = 60 / (2 * 3.141592653589793)
+
+MODEL_ARG = typer.Argument(..., metavar="MODEL", help="Model file (YAML).")
+OUT_OPT = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/).")
+AT_HELP = ("Comma-separated locations: node ids (z7) or ROTOR:Z points inside a shaft (inner:0.30). "
+           "Default: every disk node.")
+UB_HELP = ("Unbalance NODE:ME[:PHASE] (ME in kg*m or a unit string, PHASE in degrees), repeatable; "
+           "replaces the model's unbalances and forces.")
+
+
+def _range(text: str, log: bool, name: str, min_points: int = 1):
+    from .analysis.ranges import RangeError, parse_range
+
+    try:
+        return parse_range(text, "rad/s", log, name=name, min_points=min_points)
+    except RangeError as exc:
+        fail(str(exc))
+
+
+def _locations(model, text: Optional[str]):
+    from .analysis.locations import LocationError, parse_locations
+
+    try:
+        return parse_locations(model, text)
+    except LocationError as exc:
+        fail(f"--at: {exc}")
+
+
+def _unbalances(model, items: Optional[List[str]]):
+    """``--unbalance`` items as Unbalance objects (None: use the model's loads)."""
+    if not items:
+        return None
+    from .model import QuantityError, parse_quantity
+    from .model.loads import Unbalance
+
+    nodes = {n.id for r in model.rotors for n in r.nodes}
+    out = []
+    for item in items:
+        parts = [p.strip() for p in item.split(":")]
+        if len(parts) not in (2, 3) or not parts[0]:
+            fail(f"--unbalance: expected NODE:ME[:PHASE] (e.g. z7:1e-4 or 'z7:50 g*mm:90'); found {item!r}")
+        if parts[0] not in nodes:
+            fail(f"--unbalance: unknown node '{parts[0]}' in {item!r}")
+        try:
+            me = parse_quantity(parts[1], "kg*m", ge=0.0)
+            phase = parse_quantity(parts[2], "deg") if len(parts) == 3 else 0.0
+        except QuantityError as exc:
+            fail(f"--unbalance {item!r}: {exc}")
+        out.append(Unbalance(node=parts[0], me=me, phase=phase))
+    return out
+
+
+def _loads_or_fail(model, ubs):
+    if ubs is None and not model.unbalances and not model.forces:
+        fail("the model has no 'unbalances:' or 'forces:'; add them to the model file or pass "
+             "--unbalance NODE:ME[:PHASE]")
+    return (ubs, [] if ubs is not None else None)
+
+
+def _settings_loads(ubs) -> dict:
+    return {"unbalance_override": None if ubs is None else
+            [{"node": u.node, "me_kg_m": u.me, "phase_deg": u.phase} for u in ubs]}
+
+
+def unbalance(
+    model_path: Path = MODEL_ARG,
+    speeds: str = typer.Option(..., "--speeds", help="Reference speed range START:STOP:N (e.g. '0:20000rpm:201', 'Nlog')."),
+    log: bool = typer.Option(False, "--log", help="Logarithmic spacing of the speed range."),
+    at: Optional[str] = typer.Option(None, "--at", help=AT_HELP),
+    unbalance_: Optional[List[str]] = typer.Option(None, "--unbalance", "-u", help=UB_HELP),
+    moments_at: Optional[str] = typer.Option(None, "--moments-at", help="Comma-separated reference speeds for the bending moment/stress profiles (default: the peak speeds; 'none' to skip)."),
+    out: Optional[Path] = OUT_OPT,
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the Bode PNG."),
+):
+    """Unbalance response vs speed: orbit ellipse, whirl, refined peaks with AF and API 684 margins."""
+    from .analysis import harmonic
+    from .analysis.ranges import RangeError, parse_list
+    from .report import harmonic_tables as T
+    from .report import writers
+
+    model = load(model_path)
+    grid = _range(speeds, log, "--speeds", min_points=2)
+    locs = _locations(model, at)
+    ubs = _unbalances(model, unbalance_)
+    ubs, forces = _loads_or_fail(model, ubs)
+    mspeeds = None
+    if moments_at is not None:
+        if moments_at.strip().lower() == "none":
+            mspeeds = []
+        else:
+            try:
+                mspeeds = list(parse_list(moments_at, "rad/s", name="--moments-at"))
+            except RangeError as exc:
+                fail(str(exc))
+    res = harmonic.unbalance(model, grid, locs, unbalances=ubs, forces=forces, moment_speeds=mspeeds)
+    folder = out_dir(model_path, out)
+    writers.write_csv(folder / "unbalance.csv", T.UNBALANCE_COLUMNS, T.unbalance_rows(res))
+    writers.write_csv(folder / "unbalance-peaks.csv", T.PEAK_COLUMNS, [T.peak_row(p) for p in res.peaks])
+    files = ["unbalance.csv", "unbalance-peaks.csv", "unbalance.json"]
+    if res.moments:
+        writers.write_csv(folder / "unbalance-moments.csv", T.MOMENT_COLUMNS, T.moment_rows(res))
+        files.insert(2, "unbalance-moments.csv")
+    settings = {"speeds_rad_s": {"start": float(grid[0]), "stop": float(grid[-1]), "points": len(grid),
+                                 "spacing": "log" if log or speeds.strip().lower().endswith("log") else "linear"},
+                "locations": [l.label for l in locs], "moment_speeds_rad_s": sorted({m.speed for m in res.moments}),
+                "rotor_ratios": {r.name: r.ratio for r in model.rotors}} | _settings_loads(ubs)
+    doc = T.unbalance_json(res, model)
+    writers.write_json(folder / "unbalance.json", "unbalance", model, settings, doc, res.warnings)
+    if plot:
+        from .report import harmonic_plots
+
+        harmonic_plots.bode(res, folder / "unbalance.png", f"{model.name}: unbalance response")
+        files.append("unbalance.png")
+    table = Table(title=f"{model.name}: response peaks (damped critical speeds)")
+    for col in ("excitation", "at", "Ω (rad/s)", "rpm", "Am (m)", "whirl", "AF", "SM req %", "SM act %", "API 684"):
+        table.add_column(col, justify="left" if col in ("excitation", "at", "whirl", "API 684") else "right")
+    for p in res.peaks:
+        m = p.margin
+        table.add_row(p.excitation, p.location, f"{p.speed:.7g}", f"{p.speed * RPM:.6g}", f"{p.amplitude:.4g}",
+                      p.whirl, f"{p.af:.3g}" if p.af is not None else "unknown",
+                      f"{m.required_pct:.3g}" if m and m.required_pct is not None else "-",
+                      f"{m.actual_pct:.3g}" if m else "-", m.status if m else "not checked")
+    console.print(table)
+    for w in res.warnings:
+        err_console.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)
+    console.print(f"reports: {folder}/" + ", ".join(files))
+    if doc["api684"] == "fail":
+        fail("API 684 separation margin not met by at least one peak (see unbalance-peaks.csv)", code=1)
+
+
+def orbit(
+    model_path: Path = MODEL_ARG,
+    speed: str = typer.Option(..., "--speed", "-s", help="Reference speed: rad/s or a unit string ('10000 rpm')."),
+    at: Optional[str] = typer.Option(None, "--at", help=AT_HELP),
+    unbalance_: Optional[List[str]] = typer.Option(None, "--unbalance", "-u", help=UB_HELP),
+    points: int = typer.Option(181, "--points", min=8, help="Points per period."),
+    out: Optional[Path] = OUT_OPT,
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the orbit PNG."),
+):
+    """Orbits at one speed: ellipse, whirl and points over one period of each excitation."""
+    from .analysis import harmonic
+    from .report import harmonic_tables as T
+    from .report import writers
+
+    model = load(model_path)
+    w = quantity(speed, "rad/s", "--speed")
+    locs = _locations(model, at)
+    ubs, forces = _loads_or_fail(model, _unbalances(model, unbalance_))
+    res = harmonic.orbit(model, w, locs, unbalances=ubs, forces=forces, points=points)
+    folder = out_dir(model_path, out)
+    rows = T.orbit_rows(res)
+    writers.write_csv(folder / "orbit.csv", T.ORBIT_COLUMNS, rows)
+    writers.write_csv(folder / "orbit-points.csv", T.ORBIT_POINT_COLUMNS, T.orbit_point_rows(res))
+    settings = {"speed_rad_s": w, "speed_rpm": w * RPM, "locations": [l.label for l in locs], "points": points,
+                "rotor_ratios": {r.name: r.ratio for r in model.rotors}} | _settings_loads(ubs)
+    results = {"excitations": [T.excitation_json(e, model) | {"freq_rad_s": float(f)}
+                               for e, f in zip(res.excitations, res.freqs)],
+               "orbits": rows,
+               "combined_period_s": None if res.combined_t is None else float(res.combined_t[-1])}
+    writers.write_json(folder / "orbit.json", "orbit", model, settings, results, res.warnings)
+    files = ["orbit.csv", "orbit-points.csv", "orbit.json"]
+    if plot:
+        from .report import harmonic_plots
+
+        harmonic_plots.orbits(res, folder / "orbit.png", f"{model.name}: orbits at {w:.6g} rad/s ({w * RPM:.6g} rpm)")
+        files.append("orbit.png")
+    table = Table(title=f"{model.name}: orbits at {w:.6g} rad/s ({w * RPM:.6g} rpm)")
+    for col in ("excitation", "at", "major (m)", "minor (m)", "tilt (deg)", "whirl", "phase x", "phase y"):
+        table.add_column(col, justify="left" if col in ("excitation", "at", "whirl") else "right")
+    for r in rows:
+        table.add_row(r["excitation"], r["location"], f"{r['major']:.5g}", f"{r['minor']:.5g}",
+                      f"{r['tilt_deg']:.4g}", r["whirl"], f"{r['phase_x_deg']:.4g}", f"{r['phase_y_deg']:.4g}")
+    console.print(table)
+    console.print(f"reports: {folder}/" + ", ".join(files))
+
+
+def frf(
+    model_path: Path = MODEL_ARG,
+    freqs: str = typer.Option(..., "--freqs", help="Frequency range START:STOP:N (e.g. '1:500Hz:400', 'Nlog')."),
+    force: str = typer.Option(..., "--force", help="NODE:DIRECTION of the unit force; DIRECTION x, y, forward or backward (a unit force rotating with/against the spin)."),
+    at: Optional[str] = typer.Option(None, "--at", help=AT_HELP),
+    speed: Optional[str] = typer.Option(None, "--speed", "-s", help="Reference speed held fixed (default 0)."),
+    synchronous: bool = typer.Option(False, "--synchronous", help="Reference speed equal to the frequency."),
+    log: bool = typer.Option(False, "--log", help="Logarithmic spacing of the frequency range."),
+    out: Optional[Path] = OUT_OPT,
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the FRF PNG."),
+):
+    """Receptance to a unit harmonic force: amplitude and phase of x, y, forward and backward components."""
+    from .analysis import harmonic
+    from .report import harmonic_tables as T
+    from .report import writers
+
+    model = load(model_path)
+    grid = _range(freqs, log, "--freqs")
+    if ":" not in force:
+        fail(f"--force: expected NODE:DIRECTION (e.g. z7:x); found {force!r}")
+    node, direction = (p.strip() for p in force.rsplit(":", 1))
+    nodes = {n.id for r in model.rotors for n in r.nodes}
+    if node not in nodes:
+        fail(f"--force: unknown node '{node}'")
+    if direction not in harmonic.DIRECTIONS:
+        fail(f"--force: unknown direction '{direction}'; expected one of {', '.join(harmonic.DIRECTIONS)}")
+    if synchronous and speed is not None:
+        fail("--speed and --synchronous exclude each other")
+    w = quantity(speed, "rad/s", "--speed") if speed is not None else 0.0
+    locs = _locations(model, at)
+    res = harmonic.frf(model, grid, node, direction, locs, speed=w, synchronous=synchronous)
+    folder = out_dir(model_path, out)
+    writers.write_csv(folder / "frf.csv", T.FRF_COLUMNS, T.frf_rows(res))
+    settings = {"freqs_rad_s": {"start": float(grid[0]), "stop": float(grid[-1]), "points": len(grid),
+                                "spacing": "log" if log or freqs.strip().lower().endswith("log") else "linear"},
+                "force": {"node": node, "direction": direction, "amplitude_n": 1.0,
+                          "convention": "forward: fx = cos ωt, fy = sin ωt about the reference rotor's spin"},
+                "speed": "synchronous" if synchronous else w, "locations": [l.label for l in locs]}
+    results = {"units": "m/N (receptance); phases in degrees of Re(X e^{jωt})",
+               "peaks": [{"location": p.location, "freq_rad_s": p.speed, "freq_hz": p.speed / (2 * 3.141592653589793),
+                          "major_m_per_n": p.amplitude, "whirl": p.whirl, "half_power_rad_s": [p.n1, p.n2],
+                          "q_factor": p.af, "note": p.af_note} for p in res.peaks]}
+    writers.write_json(folder / "frf.json", "frf", model, settings, results, res.warnings)
+    files = ["frf.csv", "frf.json"]
+    if plot:
+        from .report import harmonic_plots
+
+        spin = "spin = frequency" if synchronous else f"spin {w:.6g} rad/s"
+        harmonic_plots.frf_plot(res, folder / "frf.png", f"{model.name}: receptance to a unit {direction} force at {node} ({spin})")
+        files.append("frf.png")
+    table = Table(title=f"{model.name}: FRF peaks (force {node}:{direction})")
+    for col in ("at", "ω (rad/s)", "f (Hz)", "major (m/N)", "whirl"):
+        table.add_column(col, justify="left" if col in ("at", "whirl") else "right")
+    for p in res.peaks:
+        table.add_row(p.location, f"{p.speed:.8g}", f"{p.speed / (2 * 3.141592653589793):.7g}",
+                      f"{p.amplitude:.4g}", p.whirl)
+    console.print(table)
+    console.print(f"reports: {folder}/" + ", ".join(files))
+
+
+def register(app: typer.Typer) -> None:
+    app.command("unbalance")(unbalance)
+    app.command("orbit")(orbit)
+    app.command("frf")(frf)

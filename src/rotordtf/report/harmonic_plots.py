@@ -1,0 +1,112 @@
+"""PNG figures of the harmonic analyses: Bode (unbalance, frf) and orbits."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .plots import plt, save
+
+RPM = 60 / (2 * math.pi)
+
+
+def bode(res, path: Path, title: str) -> None:
+    """Am and phase of x vs reference speed, one pair of panels per excitation;
+    refined peaks marked, operating range shaded."""
+    n = len(res.responses)
+    fig, axes = plt.subplots(2 * n, 1, figsize=(8, 4.2 * n + 0.6), sharex=True, squeeze=False,
+                             layout="constrained", gridspec_kw={"height_ratios": [2, 1] * n})
+    for k, r in enumerate(res.responses):
+        ax, axp = axes[2 * k, 0], axes[2 * k + 1, 0]
+        for j, loc in enumerate(r.locations):
+            line, = ax.semilogy(r.speeds, r.ellipse.major[:, j], label=loc.label)
+            axp.plot(r.speeds, np.degrees(np.angle(r.ellipse.x[:, j])), color=line.get_color(), lw=1)
+            for p in (p for p in r.peaks if p.location == loc.label):
+                ax.plot([p.speed], [p.amplitude], "o", color=line.get_color(), ms=5)
+        # one label per cluster of peaks (within 1 %), on the highest
+        done: list[float] = []
+        for p in sorted(r.peaks, key=lambda p: -p.amplitude):
+            if any(abs(p.speed - q) <= 0.01 * abs(q) for q in done):
+                continue
+            done.append(p.speed)
+            af = f"AF {p.af:.3g}" if p.af is not None else "AF unknown"
+            ax.annotate(f"{p.speed:.6g} rad/s ({p.location})\n{af}, {p.whirl}", (p.speed, p.amplitude),
+                        fontsize=7, xytext=(5, 2), textcoords="offset points")
+        for a in (ax, axp):
+            if res.operating:
+                a.axvspan(*res.operating, color="tab:green", alpha=0.12,
+                          label="operating range" if a is ax else None)
+            a.grid(True, which="both", lw=0.3)
+        ax.set_ylabel("Am, major semi-axis (m)")
+        ax.set_title(f"excitation {r.excitation.label}", fontsize=9, loc="left")
+        axp.set_ylabel("phase x (deg)")
+        axp.set_ylim(-180, 180)
+        axp.set_yticks([-180, -90, 0, 90, 180])
+        ax.legend(fontsize=7, loc="best")
+    axes[-1, 0].set_xlabel("reference speed Ω (rad/s)")
+    top = axes[0, 0].secondary_xaxis("top", functions=(lambda x: x * RPM, lambda x: x / RPM))
+    top.set_xlabel("rpm")
+    fig.suptitle(title, fontsize=10)
+    save(fig, path)
+
+
+def orbits(res, path: Path, title: str) -> None:
+    """One panel per location: every excitation's ellipse (and their sum), equal axes,
+    a direction arrow and a start mark (t = 0)."""
+    n = len(res.locations)
+    cols = min(n, 3)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.6 * rows + 0.5), squeeze=False,
+                             layout="constrained")
+    for j, loc in enumerate(res.locations):
+        ax = axes[j // cols, j % cols]
+        for exc, e, pts in zip(res.excitations, res.ellipses, res.points):
+            x, y = pts[j, :, 0], pts[j, :, 1]
+            line, = ax.plot(x, y, lw=1.2, label=f"{exc.label}: {e.whirl[j]}")
+            ax.plot([x[0]], [y[0]], "o", color=line.get_color(), ms=5)
+            if len(x) > 8:
+                k = len(x) // 8
+                ax.annotate("", xy=(x[k + 1], y[k + 1]), xytext=(x[k], y[k]),
+                            arrowprops=dict(arrowstyle="-|>", color=line.get_color(), lw=1.2, mutation_scale=14))
+        if res.combined is not None:
+            ax.plot(res.combined[j, :, 0], res.combined[j, :, 1], color="0.5", lw=0.6, ls="--", label="sum (time signal)")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.axhline(0, color="0.8", lw=0.5)
+        ax.axvline(0, color="0.8", lw=0.5)
+        ax.set_title(loc.label, fontsize=9)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.ticklabel_format(style="sci", scilimits=(-3, 3))
+        ax.legend(fontsize=6, loc="upper right")
+    for j in range(n, rows * cols):
+        axes[j // cols, j % cols].axis("off")
+    fig.suptitle(title + " (dot: t = 0; arrow: direction of motion)", fontsize=10)
+    save(fig, path)
+
+
+def frf_plot(res, path: Path, title: str) -> None:
+    """Amplitude (log) and phase of x, y and the forward/backward components vs frequency."""
+    n = len(res.locations)
+    fig, axes = plt.subplots(2, n, figsize=(5 * n, 5.5), sharex=True, squeeze=False, layout="constrained",
+                             gridspec_kw={"height_ratios": [2, 1]})
+    e = res.ellipse
+    for j, loc in enumerate(res.locations):
+        ax, axp = axes[0, j], axes[1, j]
+        for name, z, ls in (("x", e.x[:, j], "-"), ("y", e.y[:, j], "-"), ("forward", e.forward[:, j], "--"),
+                            ("backward", e.backward[:, j], ":")):
+            line, = ax.semilogy(res.freqs, np.abs(z), ls, lw=1, label=name)
+            axp.plot(res.freqs, np.degrees(np.angle(z)), ls, lw=0.8, color=line.get_color())
+        for p in (p for p in res.peaks if p.location == loc.label):
+            ax.axvline(p.speed, color="0.6", lw=0.5)
+        ax.set_title(loc.label, fontsize=9)
+        ax.set_ylabel("receptance (m/N)")
+        axp.set_ylabel("phase (deg)")
+        axp.set_xlabel("frequency ω (rad/s)")
+        axp.set_ylim(-180, 180)
+        for a in (ax, axp):
+            a.grid(True, which="both", lw=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    save(fig, path)
