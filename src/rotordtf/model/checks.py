@@ -223,10 +223,11 @@ class _Checker:
 
     def overlaps(self, spans: list[tuple], name: str) -> None:
         for prev, (zc, zd, c, d, label, path) in zip(_running_max(spans), spans[1:]):
-            za, zb, a, b, other, _ = prev
+            za, zb, a, b, other, prev_path = prev
             if (a, b) == (c, d) and "thick disk" in label + other:
                 disk, seg = (label, other) if "thick disk" in label else (other, label)
-                self.err(path, f"{seg} and {disk} both join nodes '{a}' and '{b}'; expected no "
+                at = (path if path[0] == "disks" else prev_path) + ("to",)
+                self.err(at, f"{seg} and {disk} both join nodes '{a}' and '{b}'; expected no "
                          "shaft segment between the faces of a thick disk (the disk replaces it)")
             elif zc < zb - 1e-12 * max(1.0, abs(zb)):
                 self.err(path, f"{label} (z {zc:g}..{zd:g} m) overlaps {other} "

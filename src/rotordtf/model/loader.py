@@ -185,6 +185,12 @@ def _pydantic_issue(err: dict, data: dict) -> Issue:
     if kind == "too_short":
         return Issue(loc, f"expected at least {ctx.get('min_length')} item(s); found "
                      f"{ctx.get('actual_length')}")
+    if kind in ("greater_than_equal", "greater_than", "less_than_equal", "less_than"):
+        op = {"greater_than_equal": ">=", "greater_than": ">", "less_than_equal": "<=", "less_than": "<"}[kind]
+        bound = next(iter(ctx.values()), "?")
+        return Issue(loc, f"expected a number {op} {bound}; found {found}")
+    if kind in ("int_type", "int_parsing", "int_from_float"):
+        return Issue(loc, f"expected a whole number; found {found}")
     if kind == "literal_error":
         return Issue(loc, f"expected {ctx.get('expected')}; found {found}")
     return Issue(loc, f"{err['msg']}; found {found}")
