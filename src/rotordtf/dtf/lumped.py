@@ -26,13 +26,44 @@ class LumpedPart:
     ratio: float = 1.0  #: spin ratio of the rotor that spins the part (for G)
     meta: dict = field(default_factory=dict)
 
+    table: "SpeedTable | None" = None  #: speed-dependent coefficients (added to k, c)
+    table_rate: float = 1.0  #: table speed = table_rate × |reference speed|
+    basis: np.ndarray | None = None  #: (8, d, d): coefficient i → its matrix (k's then c's)
+    piece: int | None = None  #: evaluate this polynomial piece analytically (complex Ω)
+
+    def coefficients_at(self, speed) -> tuple[np.ndarray, np.ndarray]:
+        """``K, C`` (nz, d, d) at reference speeds ``speed`` (rad/s).
+
+        With a table: the table at ``table_rate × |Re speed|`` (the coefficients
+        of a bearing are a property of the real running speed), or, when
+        ``piece`` is set, that polynomial piece continued analytically to
+        complex ``table_rate × speed`` (for contour searches in the Ω-plane).
+        """
+        speed = np.atleast_1d(np.asarray(speed, complex))
+        k = np.broadcast_to(self.k, speed.shape + self.k.shape)
+        c = np.broadcast_to(self.c, speed.shape + self.c.shape)
+        if self.table is None:
+            return k, c
+        if self.piece is None:
+            coef = self.table.evaluate(self.table_rate * np.abs(speed.real))
+            self.table.warn_outside(self.table_rate * np.abs(speed.real), self.name)
+        else:
+            coef = self.table.evaluate(self.table_rate * speed, piece=self.piece)
+        k = k + np.einsum("zi,ijk->zjk", coef[:, :4], self.basis[:4])
+        c = c + np.einsum("zi,ijk->zjk", coef[:, 4:], self.basis[4:])
+        return k, c
+
     def value(self, s: np.ndarray, speed: np.ndarray, damped: bool = True) -> np.ndarray:
         """``Z`` for arrays ``s`` (rad/s) and reference ``speed`` (rad/s): (nz, d, d)."""
         s = np.asarray(s, complex)[:, None, None]
         w = np.asarray(speed, complex)[:, None, None] * self.ratio
-        z = self.k + s * s * self.m + s * w * self.g
+        if self.table is None:
+            k, c = self.k, self.c
+        else:
+            k, c = self.coefficients_at(np.asarray(speed, complex).ravel())
+        z = k + s * s * self.m + s * w * self.g
         if damped:
-            z = z + s * self.c
+            z = z + s * c
         return z
 
 
@@ -53,18 +84,117 @@ def bearing_block(kxx, kxy, kyx, kyy) -> np.ndarray:
     return b
 
 
-def bearing(name: str, node: str, coef: dict) -> LumpedPart:
-    """Bearing or seal to ground with the 8 coefficients of ``coef`` (SI)."""
+_UNIT_BLOCKS = np.array([bearing_block(*np.eye(4)[i]) for i in range(4)])
+
+
+def bearing(name: str, node: str, coef: dict, table: "SpeedTable | None" = None,
+            table_rate: float = 1.0, piece: int | None = None) -> LumpedPart:
+    """Bearing or seal to ground with the 8 coefficients of ``coef`` (SI).
+
+    ``table`` adds speed-dependent coefficients at ``table_rate × |Ω|``
+    (``table_rate`` = |ratio| of the supported rotor)."""
     k = bearing_block(coef["kxx"], coef["kxy"], coef["kyx"], coef["kyy"])
     c = bearing_block(coef["cxx"], coef["cxy"], coef["cyx"], coef["cyy"])
     zero = np.zeros((4, 4), complex)
-    return LumpedPart(name, (node,), k, c, zero, zero.copy())
+    basis = np.concatenate([_UNIT_BLOCKS, _UNIT_BLOCKS])
+    return LumpedPart(name, (node,), k, c, zero, zero.copy(), table=table, table_rate=abs(table_rate),
+                      basis=basis, piece=piece)
 
 
-def intershaft(name: str, inner: str, outer: str, coef: dict) -> LumpedPart:
-    """Bearing between two rotors: force on the inner shaft ``-Kb (a_inner - a_outer)``."""
+def intershaft(name: str, inner: str, outer: str, coef: dict, table: "SpeedTable | None" = None,
+               table_rate: float = 1.0, piece: int | None = None) -> LumpedPart:
+    """Bearing between two rotors: force on the inner shaft ``-Kb (a_inner - a_outer)``.
+
+    ``table`` is evaluated at the relative speed ``table_rate × |Ω|``
+    (``table_rate`` = |r_inner − r_outer|)."""
     k = bearing_block(coef["kxx"], coef["kxy"], coef["kyx"], coef["kyy"])
     c = bearing_block(coef["cxx"], coef["cxy"], coef["cyx"], coef["cyy"])
     pair = np.array([[1.0, -1.0], [-1.0, 1.0]])
     zero = np.zeros((8, 8), complex)
-    return LumpedPart(name, (inner, outer), np.kron(pair, k), np.kron(pair, c), zero, zero.copy())
+    unit = np.array([np.kron(pair, b) for b in _UNIT_BLOCKS])
+    basis = np.concatenate([unit, unit])
+    return LumpedPart(name, (inner, outer), np.kron(pair, k), np.kron(pair, c), zero, zero.copy(),
+                      table=table, table_rate=abs(table_rate), basis=basis, piece=piece)
+
+
+class TableWarning(UserWarning):
+    """A bearing table was evaluated outside its speed range (end values held)."""
+
+
+class SpeedTable:
+    """The 8 coefficients vs speed: PCHIP or linear, held constant outside the table.
+
+    Stored as a piecewise polynomial: pieces ``0 … m-2`` between the table
+    speeds, ``-1`` below the first speed and ``m-1`` above the last (both
+    constant, the end values).  Each piece is a polynomial, so it can be
+    continued analytically to complex speed (``evaluate(x, piece=i)``).
+    """
+
+    ORDER = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
+
+    def __init__(self, speeds, values: np.ndarray, interpolation: str = "pchip"):
+        self.x = np.asarray(speeds, float)
+        self.y = np.asarray(values, float)  # (m, 8)
+        self.interpolation = interpolation
+        if interpolation == "pchip":
+            from scipy.interpolate import PchipInterpolator
+
+            self.c = PchipInterpolator(self.x, self.y, axis=0).c  # (4, m-1, 8)
+        elif interpolation == "linear":
+            slope = np.diff(self.y, axis=0) / np.diff(self.x)[:, None]
+            self.c = np.stack([slope, self.y[:-1]])  # (2, m-1, 8)
+        else:
+            raise ValueError(f"unknown interpolation {interpolation!r}")
+
+    @classmethod
+    def from_model(cls, table) -> "SpeedTable":
+        """From a model's ``BearingTable`` (columns not given are 0)."""
+        cols = table.columns()
+        values = np.array([cols.get(n, [0.0] * len(table.speed)) for n in cls.ORDER], float).T
+        return cls(table.speed, values, table.interpolation)
+
+    @property
+    def range(self) -> tuple[float, float]:
+        return float(self.x[0]), float(self.x[-1])
+
+    def pieces(self, x_real) -> np.ndarray:
+        """Piece index of real speeds (-1 below, m-1 above the table)."""
+        x = np.asarray(x_real, float)
+        idx = np.searchsorted(self.x, x, side="right") - 1
+        idx = np.where(x == self.x[-1], len(self.x) - 2, idx)  # the last speed: last interval
+        return np.where(x > self.x[-1], len(self.x) - 1, idx)
+
+    def outside(self, x_real) -> np.ndarray:
+        x = np.asarray(x_real, float)
+        return (x < self.x[0]) | (x > self.x[-1])
+
+    def evaluate(self, x, piece: int | None = None) -> np.ndarray:
+        """Coefficients (nz, 8) at speeds ``x`` (real, or complex with a fixed ``piece``)."""
+        x = np.atleast_1d(np.asarray(x, complex if piece is not None else float))
+        m = len(self.x)
+        idx = self.pieces(x.real) if piece is None else np.full(x.shape, piece)
+        out = np.empty(x.shape + (8,), x.dtype)
+        low, high = idx < 0, idx >= m - 1
+        out[low] = self.y[0]
+        out[high] = self.y[-1]
+        inner = ~(low | high)
+        if inner.any():
+            i = idx[inner]
+            dx = (x[inner] - self.x[i])[:, None]
+            acc = np.zeros((len(i), 8), x.dtype)
+            for p in range(self.c.shape[0]):  # Horner
+                acc = acc * dx + self.c[p, i]
+            out[inner] = acc
+        return out
+
+    def warn_outside(self, x_real, name: str) -> None:
+        x = np.asarray(x_real, float)
+        bad = self.outside(x)
+        if bad.any():
+            import warnings
+
+            lo, hi = self.range
+            for v in np.unique(x[bad]):
+                warnings.warn(TableWarning(
+                    f"bearing '{name}': speed {v:.6g} rad/s is outside its table "
+                    f"[{lo:.6g}, {hi:.6g}] rad/s; the end values are held"), stacklevel=3)

@@ -34,7 +34,7 @@ import scipy.sparse
 
 from . import banded
 from .expm import expm
-from .lumped import LumpedPart, bearing, intershaft, thin_disk
+from .lumped import LumpedPart, SpeedTable, bearing, intershaft, thin_disk
 from .pieces import Piece, elements
 from .rigid import rigid_transfer
 from .segment import KAPPA, Section, pieces_needed, scaled_exponent, state_scale
@@ -95,8 +95,27 @@ class NodeBlock:
     hidden: bool
 
 
-def lumped_parts(model, damped: bool = True) -> list[LumpedPart]:
-    """Disks, bearings and inter-shaft bearings of the model as lumped parts."""
+def table_rate(model, b) -> float:
+    """Speed of a bearing's table per unit reference speed: |ratio| of the supported
+    rotor, or |r_inner − r_outer| (the relative speed) for an inter-shaft bearing."""
+    if hasattr(b, "inner"):
+        r = model.rotors
+        return abs(r[model.node_rotor(b.inner)].ratio - r[model.node_rotor(b.outer)].ratio)
+    return abs(model.rotors[model.node_rotor(b.node)].ratio)
+
+
+def speed_table(b):
+    """The bearing's ``SpeedTable`` (or None)."""
+    return None if getattr(b, "table", None) is None else SpeedTable.from_model(b.table)
+
+
+def lumped_parts(model, damped: bool = True, pieces_at: float | None = None) -> list[LumpedPart]:
+    """Disks, bearings and inter-shaft bearings of the model as lumped parts.
+
+    Bearings with a speed ``table`` evaluate it at the real running speed; with
+    ``pieces_at`` (a real reference speed) each table is frozen to its
+    polynomial piece at that speed, continued analytically to complex Ω.
+    """
     parts = []
     for d in model.disks:
         if getattr(d, "to", None) is not None:
@@ -104,16 +123,44 @@ def lumped_parts(model, damped: bool = True) -> list[LumpedPart]:
         ratio = model.rotors[model.node_rotor(d.node)].ratio
         m, i_d, i_p = d.mass_properties(model) if hasattr(d, "mass_properties") else (d.m, d.Id, d.Ip)
         parts.append(thin_disk(d.id, d.node, m, i_d, i_p, ratio))
+    def piece(b, table):
+        if table is None or pieces_at is None:
+            return None
+        return int(table.pieces(table_rate(model, b) * abs(pieces_at)))
+
     for b in model.bearings:
-        parts.append(bearing(b.id, b.node, coefficients(b, damped)))
+        tab = speed_table(b)
+        parts.append(bearing(b.id, b.node, coefficients(b, damped), tab, table_rate(model, b), piece(b, tab)))
     for b in model.intershaft_bearings:
-        parts.append(intershaft(b.id, b.inner, b.outer, coefficients(b, damped)))
+        tab = speed_table(b)
+        parts.append(intershaft(b.id, b.inner, b.outer, coefficients(b, damped), tab,
+                                table_rate(model, b), piece(b, tab)))
     return parts
+
+
+def table_breaks(model) -> np.ndarray:
+    """Reference speeds (≥ 0, sorted) where some bearing table changes piece."""
+    out = []
+    for b in list(model.bearings) + list(model.intershaft_bearings):
+        tab, rate = speed_table(b), table_rate(model, b)
+        if tab is not None and rate > 0:
+            out.extend(tab.x / rate)
+    return np.unique(out)
+
+
+def table_outside(model, speed: float) -> list[str]:
+    """Ids of the bearings whose table does not cover reference speed ``speed``."""
+    out = []
+    for b in list(model.bearings) + list(model.intershaft_bearings):
+        tab = speed_table(b)
+        if tab is not None and tab.outside(table_rate(model, b) * abs(speed)):
+            out.append(b.id)
+    return out
 
 
 def coefficients(b, damped: bool) -> dict:
     names = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
-    coef = {n: float(getattr(b, n)) for n in names}
+    coef = {n: float(getattr(b, n)) for n in names}  # constants; a table adds its columns
     if not damped:
         coef.update(cxx=0.0, cxy=0.0, cyx=0.0, cyy=0.0)
     return coef
@@ -149,15 +196,20 @@ class System:
 
     Beyond those bounds results stay exact in theory but lose conditioning;
     build a new System for a larger region.  ``damped=False`` drops the
-    bearing damping (undamped critical speeds).
+    bearing damping (undamped critical speeds).  Bearing tables are evaluated
+    at the real part of the speed (``M`` is then not analytic in Ω across
+    table points); ``pieces_at`` freezes every table to its polynomial piece
+    at that reference speed, which is analytic (see ``lumped_parts``).
     """
 
-    def __init__(self, model, max_s: float, max_speed: float = 0.0, damped: bool = True):
+    def __init__(self, model, max_s: float, max_speed: float = 0.0, damped: bool = True,
+                 pieces_at: float | None = None):
         self.model = model
         self.damped = damped
         self.max_s, self.max_speed = float(max_s), float(max_speed)
         self._build_blocks()
-        self.parts = lumped_parts(model, damped)
+        self.parts = lumped_parts(model, damped, pieces_at)
+        self.tabulated = any(p.table is not None for p in self.parts)
         self._build_scaling()
         self._build_pattern()
 

@@ -16,6 +16,7 @@ from .checks import check_model_data
 from .disks import Disk
 from .errors import format_path
 from .loads import HarmonicForce, Unbalance
+from .bearing_table import BearingTable, check_table_vs_constants
 from .segments import Ident, Integration, ProfilePoint, Ref, Segment, Step, fail as _fail
 from .units import (Damping, Length, NonNegativeAngularSpeed, NonNegativeDensity,
                     PositiveModulus, Stiffness, quantity)
@@ -72,6 +73,11 @@ class Bearing(_Base):
     cxy: Damping = Field(0.0, description="cross-coupled damping, N s/m")
     cyx: Damping = Field(0.0, description="cross-coupled damping, N s/m")
     cyy: Damping = Field(0.0, description="direct damping, N s/m")
+    table: BearingTable | None = Field(None, description="coefficients vs the supported rotor's speed |ratio| x speed (see bearing_table.py)")
+
+    @model_validator(mode="after")
+    def _table_or_constants(self) -> "Bearing":
+        return check_table_vs_constants(self)
 
 
 class InterShaftBearing(_Base):
@@ -89,6 +95,11 @@ class InterShaftBearing(_Base):
     cxy: Damping = Field(0.0, description="cross-coupled damping, N s/m")
     cyx: Damping = Field(0.0, description="cross-coupled damping, N s/m")
     cyy: Damping = Field(0.0, description="direct damping, N s/m")
+    table: BearingTable | None = Field(None, description="coefficients vs the relative speed |(r_inner - r_outer) x speed| of the two rotors")
+
+    @model_validator(mode="after")
+    def _table_or_constants(self) -> "InterShaftBearing":
+        return check_table_vs_constants(self)
 
 
 class Support(_Base):
