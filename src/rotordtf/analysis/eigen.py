@@ -153,6 +153,27 @@ def search_box(f: float) -> nep.Box:
     return nep.Box(-f, f, 1e-6 * f, f)
 
 
+def _band_for(model, speed: float, max_s_speed: float, modes: int) -> tuple[float, System]:
+    """Smallest band (within 10 %) holding ``modes`` eigenvalues, and a System for it.
+
+    ``F`` grows ×4 from a low estimate until the count reaches ``modes``, then
+    is bisected (geometrically) down with the same System, so the final
+    search does not solve for many roots above the ones asked for.
+    """
+    f = first_estimate(model)
+    for _ in range(40):
+        system = System(model, 1.5 * f, max_s_speed)
+        counter = nep.ContourCounter(EigenFunction(system, speed))
+        if counter.count(search_box(f)) >= modes:
+            break
+        f *= 4.0
+    lo, hi = f / 4, f
+    while hi / lo > 1.1:
+        mid = np.sqrt(lo * hi)
+        lo, hi = (lo, mid) if counter.count(search_box(mid)) >= modes else (mid, hi)
+    return 1.02 * hi, system
+
+
 def eigen(model, speed: float = 0.0, max_freq: float | None = None,
           modes: int | None = None) -> EigenResult:
     """Every eigenvalue of ``model`` at reference speed ``speed`` (rad/s) in the search region.
@@ -165,15 +186,10 @@ def eigen(model, speed: float = 0.0, max_freq: float | None = None,
     max_s_speed = abs(speed) * max(abs(r.ratio) for r in model.rotors)
     if max_freq is None:
         modes = DEFAULT_MODES if modes is None else modes
-        f = first_estimate(model)
-        for _ in range(40):
-            fn = EigenFunction(System(model, 1.5 * f, max_s_speed), speed)
-            if nep.ContourCounter(fn).count(search_box(f)) >= modes:
-                break
-            f *= 4.0
+        f, system = _band_for(model, speed, max_s_speed, modes)
     else:
         f = float(max_freq)
-    system = System(model, 1.5 * f, max_s_speed)
+        system = System(model, 1.5 * f, max_s_speed)
     fn = EigenFunction(system, speed)
     zeros = nep.find_zeros(fn, search_box(f))
     lam, vecs, words, inds = [], [], [], []
