@@ -168,6 +168,7 @@ def critical(
 
 # -- command modules: each defines register(app) and adds its commands ------
 # (one import + register line per module; keep this list sorted)
+from .cli_campbell import register as _register_campbell; _register_campbell(app)  # noqa: E402,E702
 from .cli_harmonic import register as _register_harmonic; _register_harmonic(app)  # noqa: E402,E702
 from .cli_model import register as _register_model; _register_model(app)  # noqa: E402,E702
 

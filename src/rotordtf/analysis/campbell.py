@@ -1,0 +1,461 @@
+"""Campbell diagrams with verified mode tracking (``rotordtf campbell``).
+
+Every eigenvalue of the search box ``B = [-F, F] × [h, F]`` (``h = 1e-6 F``,
+the box of ``eigen``) is followed across a sweep of reference speeds:
+
+1. at the first speed, all of them by the verified zero finder
+   (``nep.find_zeros``); a multiple eigenvalue (e.g. forward and backward at
+   rest) is split into its forward and backward members;
+2. from speed to speed, each branch is *continued*: a secant predictor from
+   its last two values, then Newton's method (nonlinear inverse iteration,
+   ``nep.newton``, batched over all branches) seeded with the predicted
+   value and the branch's previous mode vector;
+3. each continued point is accepted only if Newton converged, the mode
+   shape matches the previous one (MAC ≥ ``MAC_MIN``), and no two branches
+   landed on the same eigenvalue unless a small argument-principle circle
+   around it confirms the multiplicity (an exact crossing: both stay, each
+   with its own vector from the eigenspace).  Otherwise the speed step is
+   halved (up to ``MAX_DEPTH`` times), which resolves veering;
+4. at every speed of the sweep the argument principle counts the zeros in
+   ``B``; if the count differs from the branches inside ``B`` (a mode
+   entered from above F, or one was lost), the zeros are re-solved with
+   ``find_zeros`` and matched to the branches, unmatched ones starting new
+   branches.  So nothing is lost or gained silently.
+
+Branches leaving ``B`` are followed a little beyond it (to 1.4 F) and
+reported only inside.  Stability and order-line intersections are refined
+between the grid speeds by root finding on the continued eigenvalue.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..dtf import banded
+from ..dtf.system import System, table_outside
+from . import nep, whirl
+from .eigen import _uv, spin_sense
+from .functions import EigenFunction
+
+MAC_MIN = 0.8  #: smallest MAC between consecutive points of one branch
+MAX_DEPTH = 10  #: step halvings before a point is accepted with a warning
+TRACK_LIMIT = 1.4  #: branches are followed up to |λ| = TRACK_LIMIT × F
+NEUTRAL = 1e-9  #: |Re λ| / |λ| below this is neutral (undamped), neither stable nor unstable
+RPM = 60 / (2 * np.pi)
+
+
+@dataclass
+class Branch:
+    """One tracked whirl branch: its eigenvalue at every sweep speed (NaN where absent)."""
+
+    id: int
+    lam: np.ndarray  #: complex (speeds,)
+    whirl: list  #: word per speed ('' where absent)
+    indicator: np.ndarray
+    mac: np.ndarray  #: MAC with the previous speed's shape (NaN at the first point)
+    vectors: dict = field(default_factory=dict, repr=False)  #: speed index → reduced scaled vector
+
+    @property
+    def present(self) -> np.ndarray:
+        return np.isfinite(self.lam)
+
+    @property
+    def _re(self) -> np.ndarray:
+        """Re λ, with rounding-level values (|Re λ| ≤ 1e-12 |λ|, undamped modes) set to 0."""
+        re = self.lam.real
+        return np.where(np.abs(re) <= 1e-12 * np.abs(self.lam), 0.0, re)
+
+    @property
+    def log_dec(self) -> np.ndarray:
+        return -2 * np.pi * self._re / self.lam.imag
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        return -self._re / np.abs(self.lam)
+
+
+@dataclass
+class CampbellResult:
+    speeds: np.ndarray
+    max_freq: float
+    damped: bool
+    branches: list[Branch]
+    outside_table: list[list[str]]  #: per speed, the bearings whose table it is outside
+    stats: dict
+    warnings: list[str]
+    tracker: "Tracker" = field(repr=False)
+
+
+def mac(a: np.ndarray, b: np.ndarray) -> float:
+    """Modal assurance criterion of two complex vectors."""
+    den = np.vdot(a, a).real * np.vdot(b, b).real
+    return float(abs(np.vdot(a, b)) ** 2 / den) if den > 0 else 0.0
+
+
+class Tracker:
+    """Continuation of the eigenvalues of one System in the box of ``max_freq``."""
+
+    def __init__(self, model, max_freq: float, max_speed: float, damped: bool = True):
+        self.model = model
+        self.F = float(max_freq)
+        rmax = max(abs(r.ratio) for r in model.rotors)
+        self.system = System(model, 1.5 * self.F, rmax * abs(max_speed), damped=damped)
+        self.box = nep.Box(-self.F, self.F, 1e-6 * self.F, self.F)
+        sysm = self.system
+        node_dofs = np.concatenate([sysm._dofs(b) for b in range(len(sysm.nodes))])
+        red = sysm.reduced[node_dofs]
+        self.node_mask = red[red >= 0]  # reduced indices of the nodal displacements
+        self.sense = spin_sense(model)
+        self.stats = {"newton_iterations": 0, "newton_solves": 0, "counts": 0, "full_solves": 0,
+                      "substeps": 0}
+        self.warnings: list[str] = []
+
+    def fn(self, speed: float) -> EigenFunction:
+        return EigenFunction(self.system, speed)
+
+    # ---------------------------------------------------------------- Newton
+    def newton(self, speed: float, z, x, tol: float = 1e-14, max_iter: int = 30):
+        """Batched ``nep.newton``: every (z_k, x_k) at one speed.  Returns z, x, ok."""
+        sysm, kl, ku = self.system, self.system.kl, self.system.ku
+        z = np.array(z, complex).copy()
+        x = np.array(x, complex).reshape(len(z), -1).copy()
+        x /= np.linalg.norm(x, axis=1, keepdims=True)
+        w = x.copy()
+        last = np.full(len(z), np.inf)
+        done = np.zeros(len(z), bool)
+        exact = np.zeros(len(z), bool)
+        self.stats["newton_solves"] += len(z)
+        for _ in range(max_iter):
+            act = np.flatnonzero(~done)
+            if act.size == 0:
+                break
+            za = z[act]
+            h = 1e-6 * np.maximum(np.abs(za), 1e-8)
+            ab = sysm.band(np.concatenate([za, za + h, za - h]), speed)
+            m = len(act)
+            self.stats["newton_iterations"] += m
+            for q, k in enumerate(act):
+                lu = banded.factor(ab[q], kl, ku)
+                if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
+                    done[k] = exact[k] = True
+                    continue
+                dmx = banded.band_matvec(ab[m + q] - ab[2 * m + q], kl, ku, x[k]) / (2 * h[q])
+                u = lu.solve(dmx)
+                denom = np.vdot(w[k], u)
+                if denom == 0 or not np.isfinite(denom):
+                    done[k] = True
+                    continue
+                step = np.vdot(w[k], x[k]) / denom
+                z[k] -= step
+                x[k] = u / np.linalg.norm(u)
+                last[k] = abs(step)
+                if last[k] <= tol * max(abs(z[k]), 1.0):
+                    done[k] = True
+        ok = exact | (np.isfinite(z) & (last <= 1e-9 * np.maximum(np.abs(z), 1.0)))
+        return z, x, ok
+
+    # ------------------------------------------------------- verified pieces
+    def count(self, speed: float) -> int:
+        """Zeros in the box at ``speed`` (argument principle)."""
+        self.stats["counts"] += 1
+        return nep.ContourCounter(self.fn(speed)).count(self.box)
+
+    def full_solve(self, speed: float) -> list[tuple[complex, np.ndarray]]:
+        """Every zero in the box, multiplicity expanded, multiple ones split by whirl."""
+        self.stats["full_solves"] += 1
+        out = []
+        for zr in nep.find_zeros(self.fn(speed), self.box):
+            vecs = zr.vectors
+            if zr.multiplicity > 1:
+                u, v = _uv(self.system, self.system.unscale(vecs.T))
+                vecs = vecs @ whirl.split_by_whirl(u, v)
+            for k in range(zr.multiplicity):
+                out.append((zr.z, vecs[:, k] / np.linalg.norm(vecs[:, k])))
+        return out
+
+    def shape_mac(self, a, b) -> float:
+        return mac(a[self.node_mask], b[self.node_mask])
+
+    def classify(self, lam: complex, x: np.ndarray) -> tuple[str, float]:
+        u, v = _uv(self.system, self.system.unscale(x))
+        return whirl.mode_whirl(u, self.sense * np.sign(lam.imag or 1.0) * v)
+
+    def in_box(self, lam: complex) -> bool:
+        return bool(np.isfinite(lam)) and self.box.contains(complex(lam))
+
+    def trackable(self, lam: complex) -> bool:
+        return bool(np.isfinite(lam)) and lam.imag > 0.5 * self.box.y0 and abs(lam) <= TRACK_LIMIT * self.F
+
+    # ------------------------------------------------------------ stepping
+    def _multiplicity(self, speed: float, lam: complex, others: list[complex]) -> int:
+        radius = min([1e-6 * abs(lam)] + [abs(o - lam) / 3 for o in others if abs(o - lam) > 0])
+        try:
+            logs = nep.circle_samples(self.fn(speed), lam, radius, points=16)[2]
+            return nep.circle_count(self.fn(speed), lam, radius, logs)
+        except (nep.RootOnContour, nep.SearchFailed):
+            return 0
+
+    def continue_to(self, active: list[dict], wa: float, wb: float, depth: int = 0) -> list[dict]:
+        """The branches of ``active`` (at speed ``wa``) continued to speed ``wb``."""
+        if not active:
+            return []
+        pred = []
+        for a in active:
+            (w0, l0), (w1, l1) = a["hist"][-2], a["hist"][-1]
+            pred.append(l1 + (l1 - l0) * (wb - w1) / (w1 - w0) if w1 != w0 else l1)
+        z, x, ok = self.newton(wb, pred, np.array([a["x"] for a in active]))
+        good = ok.copy()
+        for k, a in enumerate(active):
+            if good[k] and self.shape_mac(a["x"], x[k]) < MAC_MIN:
+                good[k] = False
+        # two branches on one eigenvalue: an exact crossing only if the multiplicity says so
+        groups = nep.cluster(z, 1e-8 * max(self.F, 1.0))
+        for g in groups:
+            if len(g) < 2 or not all(good[g]):
+                continue
+            lam = complex(np.mean(z[g]))
+            others = [complex(z[j]) for j in range(len(z)) if j not in g]
+            if self._multiplicity(wb, lam, others) >= len(g):
+                basis, _ = nep.null_space(self.fn(wb), lam, len(g))
+                for j in g:  # each branch keeps the member of the eigenspace nearest its own shape
+                    p = basis @ (basis.conj().T @ active[j]["x"])
+                    x[j] = p / np.linalg.norm(p)
+                    z[j] = lam
+            else:
+                good[g] = False
+        if not good.all():
+            if depth < MAX_DEPTH:
+                self.stats["substeps"] += 1
+                mid = 0.5 * (wa + wb)
+                return self.continue_to(self.continue_to(active, wa, mid, depth + 1), mid, wb, depth + 1)
+            self.warnings.append(f"branch identity uncertain between {wa:.8g} and {wb:.8g} rad/s "
+                                 f"(the step could not be resolved by {MAX_DEPTH} halvings)")
+        out = []
+        for k, a in enumerate(active):
+            if not np.isfinite(z[k]):
+                continue
+            out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": [a["hist"][-1], (wb, complex(z[k]))]})
+        return out
+
+    def verify(self, active: list[dict], speed: float, new_id) -> list[dict]:
+        """Count the box; on disagreement re-solve and match (new branches get ``new_id()``)."""
+        active = [a for a in active if self.trackable(a["lam"])]
+        inside = sum(self.in_box(a["lam"]) for a in active)
+        try:
+            n = self.count(speed)
+        except (nep.RootOnContour, nep.SearchFailed):
+            n = -1
+        if n == inside:
+            return active
+        zeros = self.full_solve(speed)
+        from scipy.optimize import linear_sum_assignment
+
+        cand = [a for a in active if self.in_box(a["lam"])]
+        rest = [a for a in active if not self.in_box(a["lam"])]
+        matched, used = [], set()
+        if cand and zeros:
+            cost = np.array([[abs(a["lam"] - zl) / self.F + 1e-3 * (1 - self.shape_mac(a["x"], zx))
+                              for zl, zx in zeros] for a in cand])
+            rows, cols = linear_sum_assignment(cost)
+            for r, c in zip(rows, cols):
+                if abs(cand[r]["lam"] - zeros[c][0]) <= 1e-7 * self.F:
+                    matched.append(cand[r])
+                    used.add(c)
+                else:
+                    self.warnings.append(f"at {speed:.8g} rad/s a tracked eigenvalue {cand[r]['lam']:.8g} "
+                                         "was not confirmed by the full solve and was dropped")
+        for c, (zl, zx) in enumerate(zeros):
+            if c not in used:
+                matched.append({"branch": new_id(), "lam": zl, "x": zx, "hist": [(speed, zl), (speed, zl)]})
+        return matched + rest
+
+
+def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult:
+    """Tracked branches of ``model`` over ``speeds`` (rad/s, increasing) below ``max_freq``."""
+    speeds = np.asarray(speeds, float)
+    if speeds.ndim != 1 or len(speeds) < 1 or np.any(np.diff(speeds) <= 0):
+        raise ValueError("speeds must be a strictly increasing list")
+    tr = Tracker(model, max_freq, np.max(np.abs(speeds)), damped)
+    ns = len(speeds)
+    store: dict[int, dict] = {}
+    counter = iter(range(10**9))
+
+    def new_id():
+        b = next(counter)
+        store[b] = {"lam": np.full(ns, np.nan + 1j * np.nan), "x": {}, "whirl": [""] * ns,
+                    "ind": np.full(ns, np.nan), "mac": np.full(ns, np.nan)}
+        return b
+
+    active = [{"branch": new_id(), "lam": z, "x": x, "hist": [(speeds[0], z), (speeds[0], z)]}
+              for z, x in tr.full_solve(speeds[0])]
+    for i, w in enumerate(speeds):
+        if i > 0:
+            active = tr.continue_to(active, speeds[i - 1], w)
+            active = tr.verify(active, w, new_id)
+        for a in active:
+            if not tr.in_box(a["lam"]):
+                continue
+            rec = store[a["branch"]]
+            rec["lam"][i] = a["lam"]
+            if i - 1 in rec["x"]:
+                rec["mac"][i] = tr.shape_mac(rec["x"][i - 1], a["x"])
+            rec["x"][i] = a["x"]
+            rec["whirl"][i], rec["ind"][i] = tr.classify(a["lam"], a["x"])
+    # number the branches by first appearance, then by frequency
+    keys = []
+    for b, rec in store.items():
+        pres = np.flatnonzero(np.isfinite(rec["lam"]))
+        if pres.size:
+            keys.append((pres[0], rec["lam"][pres[0]].imag, b))
+    branches = []
+    for k, (_, _, b) in enumerate(sorted(keys)):
+        rec = store[b]
+        branches.append(Branch(k + 1, rec["lam"], rec["whirl"], rec["ind"], rec["mac"], rec["x"]))
+    outside = [table_outside(model, w) for w in speeds]
+    warnings = list(dict.fromkeys(tr.warnings))
+    bad = [w for w, o in zip(speeds, outside) if o]
+    if bad:
+        warnings.append(f"{len(bad)} speed(s) outside a bearing table ({bad[0]:.6g} ... {bad[-1]:.6g} rad/s): "
+                        "the table's end values were held; these points are marked in the CSV")
+    return CampbellResult(speeds, tr.F, damped, branches, outside, dict(tr.stats), warnings, tr)
+
+
+# -------------------------------------------------------------- refinement
+def _point(res: CampbellResult, br: Branch, i: int, j: int, w: float):
+    """Eigenvalue (and vector) of branch ``br`` at speed ``w`` between grid points i < j."""
+    tr, sp = res.tracker, res.speeds
+    t = (w - sp[i]) / (sp[j] - sp[i])
+    seed = (1 - t) * br.lam[i] + t * br.lam[j]
+    xs = br.vectors[i] if t <= 0.5 else br.vectors[j]
+    z, x, ok = tr.newton(w, [seed], xs[None, :])
+    if not ok[0] or tr.shape_mac(xs, x[0]) < 0.5:
+        raise nep.SearchFailed(f"branch {br.id} could not be continued to {w:.8g} rad/s")
+    return complex(z[0]), x[0]
+
+
+def _root(res, br, i, j, g):
+    """Root of ``g(λ(Ω), Ω)`` between grid points i and j (sign change), by Brent's method."""
+    from scipy.optimize import brentq
+
+    sp = res.speeds
+    if g(br.lam[i], sp[i]) == 0:
+        return float(sp[i])
+    w = brentq(lambda w: g(_point(res, br, i, j, w)[0], w), sp[i], sp[j],
+               xtol=1e-13 * max(abs(sp[j]), 1.0), rtol=1e-15, maxiter=200)
+    return float(w)
+
+
+def _segments(br: Branch):
+    """Consecutive present grid indices (i, i+1) of a branch."""
+    p = br.present
+    return [i for i in range(len(p) - 1) if p[i] and p[i + 1]]
+
+
+def order_rate(model, sync_rotor: str | None = None) -> float:
+    """|ratio| of the rotor the order lines follow (default: the first)."""
+    names = [r.name for r in model.rotors]
+    name = names[0] if sync_rotor is None else sync_rotor
+    if name not in names:
+        raise ValueError(f"unknown rotor '{name}' (rotors: {', '.join(names)})")
+    return abs(model.rotors[names.index(name)].ratio)
+
+
+def intersections(res: CampbellResult, orders, rate: float = 1.0) -> list[dict]:
+    """Speeds where a branch's frequency equals ``order × rate × Ω``, refined between grid points."""
+    out = []
+    for order in orders:
+        def g(lam, w, order=order):
+            return lam.imag - order * rate * w
+
+        for br in res.branches:
+            for i in _segments(br):
+                gi, gj = g(br.lam[i], res.speeds[i]), g(br.lam[i + 1], res.speeds[i + 1])
+                if gi == 0 or gi * gj < 0:
+                    w = _root(res, br, i, i + 1, g)
+                    lam, x = _point(res, br, i, i + 1, w) if w != res.speeds[i] else (br.lam[i], br.vectors[i])
+                    word, _ = res.tracker.classify(lam, x)
+                    out.append({"order": float(order), "branch": br.id, "speed_rad_s": w, "speed_rpm": w * RPM,
+                                "freq_rad_s": lam.imag, "freq_hz": lam.imag / (2 * np.pi), "whirl": word,
+                                "log_dec": -2 * np.pi * lam.real / lam.imag,
+                                "system": "damped" if res.damped else "undamped"})
+    out.sort(key=lambda r: (r["order"], r["speed_rad_s"]))
+    return out
+
+
+def has_damping(model) -> bool:
+    """Whether any bearing has damping (a constant or a tabulated c)."""
+    for b in list(model.bearings) + list(model.intershaft_bearings):
+        if any(getattr(b, n) for n in ("cxx", "cxy", "cyx", "cyy")):
+            return True
+        tab = getattr(b, "table", None)
+        if tab is not None and any(np.any(np.asarray(v) != 0) for n, v in tab.columns().items() if n[0] == "c"):
+            return True
+    return False
+
+
+def default_max_freq(model, speeds, orders, rate: float) -> float:
+    """1.2 × the highest order line at the top speed (every intersection of the
+    sweep is then inside), or, for a sweep at rest, the band of ``eigen``'s 10 modes."""
+    top = 1.2 * max(abs(float(o)) for o in orders) * rate * float(np.max(np.abs(speeds)))
+    if top > 0:
+        return top
+    from .eigen import eigen
+
+    return eigen(model, float(speeds[0])).max_freq
+
+
+@dataclass
+class Campbell:
+    """Everything ``rotordtf campbell`` reports."""
+
+    result: CampbellResult  #: the tracked diagram (damped unless undamped=True)
+    orders: list[float]
+    order_rate: float  #: order lines are order × order_rate × Ω
+    intersections: list[dict]  #: of ``result``'s branches
+    intersections_undamped: list[dict]  #: of the undamped system (= critical speeds for order 1)
+    crossings: list[dict]
+    onset: dict
+    undamped_result: CampbellResult | None = None
+
+
+def campbell(model, speeds, max_freq: float | None = None, orders=(1.0,), sync_rotor: str | None = None,
+             undamped: bool = False) -> Campbell:
+    """Campbell diagram, stability and order-line intersections of ``model`` over ``speeds``.
+
+    The diagram is of the damped system unless ``undamped``; the
+    intersections are given for it and, when the model has damping, also for
+    the undamped system (whose 1× intersections are the undamped critical
+    speeds of ``rotordtf critical``).
+    """
+    import warnings
+
+    from ..dtf.lumped import TableWarning
+
+    with warnings.catch_warnings():  # points outside a table are reported in the result instead
+        warnings.simplefilter("ignore", TableWarning)
+        return _campbell(model, speeds, max_freq, orders, sync_rotor, undamped)
+
+
+def _campbell(model, speeds, max_freq, orders, sync_rotor, undamped) -> Campbell:
+    from . import stability
+
+    orders = [float(o) for o in orders]
+    rate = order_rate(model, sync_rotor)
+    speeds = np.asarray(speeds, float)
+    f = default_max_freq(model, speeds, orders or [1.0], rate) if max_freq is None else float(max_freq)
+    damped = not undamped and has_damping(model)
+    res = track(model, speeds, f, damped=damped)
+    inter = intersections(res, orders, rate)
+    und, inter_u = None, inter
+    if damped:
+        und = track(model, speeds, f, damped=False)
+        inter_u = intersections(und, orders, rate)
+        res.warnings.extend(w for w in und.warnings if w not in res.warnings)
+    cr = stability.crossings(res)
+    ons = stability.onset(res, cr)
+    for row in inter + inter_u + cr + [ons]:
+        if "speed_rad_s" in row:
+            row["outside_table"] = ",".join(table_outside(model, row["speed_rad_s"]))
+    return Campbell(res, orders, rate, inter, inter_u, cr, ons, und)

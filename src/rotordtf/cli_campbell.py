@@ -1,0 +1,165 @@
+"""``rotordtf campbell`` and ``rotordtf map``: Campbell diagram with stability, critical speed map."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+import typer
+from rich.table import Table
+
+from .cli import RPM, _solve, console, err_console, fail, load, out_dir
+
+
+def _range(text: str, unit: str, name: str, log: bool = False) -> np.ndarray:
+    from .analysis.ranges import RangeError, parse_range
+
+    try:
+        return parse_range(text, unit, log, name=name, min_points=1)
+    except RangeError as exc:
+        fail(str(exc))
+
+
+def _numbers(text: str, name: str) -> list[float]:
+    try:
+        vals = [float(p) for p in text.split(",") if p.strip()]
+    except ValueError:
+        fail(f"{name}: expected comma-separated numbers (e.g. '1,2,0.5'); found {text!r}")
+    if not vals or any(v <= 0 for v in vals):
+        fail(f"{name}: expected positive numbers; found {text!r}")
+    return vals
+
+
+def _recorded(call):
+    """Run ``call``, collecting the Python warnings it raises (bearing tables) as text."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        out = _solve(call)
+    return out, list(dict.fromkeys(str(w.message) for w in caught))
+
+
+def campbell(
+    model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file (YAML)."),
+    speeds: str = typer.Option(..., "--speeds", help="Reference speeds START:STOP:N ('0:20000rpm:81')."),
+    max_freq: Optional[str] = typer.Option(None, "--max-freq", help="Track every mode up to this frequency (rad/s or '500 Hz'). Default: 1.2 × the highest order line at the top speed."),
+    orders: str = typer.Option("1", "--orders", help="Excitation orders, comma-separated ('1,2,0.5')."),
+    sync_rotor: Optional[str] = typer.Option(None, "--sync-rotor", help="Rotor whose speed the order lines follow (default: the first)."),
+    undamped: bool = typer.Option(False, "--undamped", help="Diagram of the undamped system (bearing damping dropped)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write campbell.png."),
+):
+    """Campbell diagram: every mode below F tracked over the speeds (verified), stability, order lines."""
+    from .analysis.campbell import campbell as run
+    from .report import campbell_plots, campbell_tables, writers
+
+    model = load(model_path)
+    sp = _range(speeds, "rad/s", "--speeds")
+    if len(sp) > 1 and np.any(np.diff(sp) <= 0):
+        fail("--speeds: expected increasing speeds (START < STOP)")
+    if np.any(sp < 0):
+        fail("--speeds: expected speeds >= 0")
+    from .cli import quantity
+
+    f = quantity(max_freq, "rad/s", "--max-freq")
+    if f is not None and f <= 0:
+        fail("--max-freq: expected a positive frequency")
+    ords = _numbers(orders, "--orders")
+    names = [r.name for r in model.rotors]
+    if sync_rotor is not None and sync_rotor not in names:
+        fail(f"--sync-rotor: unknown rotor '{sync_rotor}' (rotors: {', '.join(names)})")
+    camp, caught = _recorded(lambda: run(model, sp, max_freq=f, orders=ords, sync_rotor=sync_rotor,
+                                         undamped=undamped))
+    res = camp.result
+    warns = list(dict.fromkeys(res.warnings + caught))
+    folder = out_dir(model_path, out)
+    rows = campbell_tables.campbell_rows(res)
+    writers.write_csv(folder / "campbell.csv", campbell_tables.CAMPBELL_COLUMNS, rows)
+    settings = {"speeds_rad_s": {"start": sp[0], "stop": sp[-1], "points": len(sp)},
+                "max_freq_rad_s": res.max_freq, "orders": ords, "order_rotor": sync_rotor or names[0],
+                "system": "damped" if res.damped else "undamped",
+                "search_region": {"imag_min_rad_s": 1e-6 * res.max_freq, "imag_max_rad_s": res.max_freq,
+                                  "real_min_rad_s": -res.max_freq, "real_max_rad_s": res.max_freq},
+                "tracking": {"mac_min": 0.8, "verification": "argument-principle count of the search "
+                             "region at every speed; re-solved where it disagrees"}}
+    results = {"branches": campbell_tables.branch_summary(res), "intersections": camp.intersections,
+               "intersections_undamped": camp.intersections_undamped,
+               "stability": {"onset": camp.onset, "crossings": camp.crossings},
+               "tracking_stats": res.stats}
+    writers.write_json(folder / "campbell.json", "campbell", model, settings, results, warns)
+    if plot:
+        campbell_plots.campbell_png(camp, folder / "campbell.png", f"{model.name}: Campbell diagram")
+    table = Table(title=f"{model.name}: order-line intersections (undamped = critical speeds)")
+    for col in ("order", "mode", "Ω (rad/s)", "Ω (rpm)", "f (Hz)", "whirl"):
+        table.add_column(col, justify="right" if col != "whirl" else "left")
+    for r in camp.intersections_undamped:
+        table.add_row(f"{r['order']:g}×", str(r["branch"]), f"{r['speed_rad_s']:.8g}", f"{r['speed_rpm']:.8g}",
+                      f"{r['freq_hz']:.6g}", r["whirl"])
+    console.print(table)
+    console.print(f"{len(res.branches)} branches over {len(sp)} speeds up to {res.max_freq:.6g} rad/s; "
+                  f"stability: {camp.onset['note']}")
+    for w in warns:
+        err_console.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)
+    console.print(f"reports: {folder}/campbell.csv, campbell.json" + (", campbell.png" if plot else ""))
+
+
+MAP_COLUMNS = ["stiffness_n_m", "index", "speed_rad_s", "speed_rpm", "whirl"]
+
+
+def critical_map(
+    model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file (YAML)."),
+    stiffness: str = typer.Option(..., "--stiffness", help="Bearing stiffness START:STOP:N (log spaced; '1e5:1e10:31' or '1e3lbf/in:1e7lbf/in:25')."),
+    bearings: Optional[str] = typer.Option(None, "--bearings", help="Bearings to vary, comma-separated (default: every bearing to ground)."),
+    max_speed: Optional[str] = typer.Option(None, "--max-speed", help="Critical speeds up to this speed (default: the first 4 of the stiffest case)."),
+    sync_rotor: Optional[str] = typer.Option(None, "--sync-rotor", help="Rotor whose speed the excitation follows (default: the first)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
+    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write map.png (log–log)."),
+):
+    """Undamped critical speed map: critical speeds vs the stiffness of all or named bearings."""
+    from .analysis.cmap import critical_map as run
+    from .analysis.cmap import mapped_ids
+    from .cli import quantity
+    from .report import campbell_plots, writers
+
+    model = load(model_path)
+    ks = _range(stiffness, "N/m", "--stiffness", log=True)
+    if np.any(ks <= 0):
+        fail("--stiffness: expected positive stiffnesses (the range is log spaced)")
+    ids = [b.strip() for b in bearings.split(",") if b.strip()] if bearings else None
+    try:
+        ids = mapped_ids(model, ids)
+    except ValueError as exc:
+        fail(f"--bearings: {exc}")
+    w = quantity(max_speed, "rad/s", "--max-speed")
+    if w is not None and w <= 0:
+        fail("--max-speed: expected a positive speed")
+    names = [r.name for r in model.rotors]
+    if sync_rotor is not None and sync_rotor not in names:
+        fail(f"--sync-rotor: unknown rotor '{sync_rotor}' (rotors: {', '.join(names)})")
+    res, caught = _recorded(lambda: run(model, ks, ids, max_speed=w, sync_rotor=sync_rotor))
+    folder = out_dir(model_path, out)
+    rows = [{"stiffness_n_m": k, "index": i + 1, "speed_rad_s": s, "speed_rpm": s * RPM, "whirl": word}
+            for k, p in zip(res.stiffness, res.points) for i, (s, word) in enumerate(zip(p.speeds, p.whirl))]
+    writers.write_csv(folder / "map.csv", MAP_COLUMNS, rows)
+    settings = {"stiffness_n_m": {"start": ks[0], "stop": ks[-1], "points": len(ks), "spacing": "log"},
+                "bearings": ids, "max_speed_rad_s": res.max_speed, "sync_rotor": sync_rotor or names[0],
+                "damping": "ignored", "mapped_bearings": "kxx = kyy = k, kxy = kyx = 0"}
+    writers.write_json(folder / "map.json", "map", model, settings, {"points": rows}, res.warnings + caught)
+    if plot:
+        campbell_plots.map_png(res, folder / "map.png", f"{model.name}: undamped critical speed map "
+                               f"({', '.join(ids)})")
+    table = Table(title=f"{model.name}: undamped critical speeds (rad/s) vs stiffness of {', '.join(ids)}")
+    n = max((len(p.speeds) for p in res.points), default=0)
+    table.add_column("k (N/m)", justify="right")
+    for i in range(n):
+        table.add_column(f"#{i + 1}", justify="right")
+    for k, p in zip(res.stiffness, res.points):
+        table.add_row(f"{k:.4g}", *[f"{s:.6g}" for s in p.speeds], *[""] * (n - len(p.speeds)))
+    console.print(table)
+    console.print(f"reports: {folder}/map.csv, map.json" + (", map.png" if plot else ""))
+
+
+def register(app: typer.Typer) -> None:
+    app.command("campbell")(campbell)
+    app.command("map")(critical_map)

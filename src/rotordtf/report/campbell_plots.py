@@ -1,0 +1,75 @@
+"""Campbell diagram and critical speed map PNGs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .plots import plt, save
+
+STYLE = {"forward": "-", "backward": "--", "mixed": "-.", "line": ":"}
+
+
+def campbell_png(camp, path: Path, title: str) -> None:
+    """Frequency vs speed (branches coloured by log decrement, order lines, intersections)
+    and, below, the log decrement of every branch vs speed."""
+    res = camp.result
+    sp = res.speeds
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 8), sharex=True, layout="constrained",
+                                  gridspec_kw={"height_ratios": [3, 1.4]})
+    dec = np.concatenate([br.log_dec[br.present] for br in res.branches]) if res.branches else np.zeros(1)
+    vmax = max(float(np.nanmax(np.abs(dec))), 1e-6)
+    norm = plt.Normalize(-vmax, vmax)
+    cmap = plt.get_cmap("coolwarm_r")
+    for br in res.branches:
+        p = br.present
+        f = np.where(p, br.lam.imag, np.nan) / (2 * np.pi)
+        word = next((w for w in br.whirl if w), "forward")
+        ax.plot(sp, f, STYLE.get(word, "-"), color="0.6", lw=0.8, zorder=1)
+        ax.scatter(sp[p], f[p], c=br.log_dec[p], cmap=cmap, norm=norm, s=10, zorder=2)
+        ax2.plot(sp, np.where(p, br.log_dec, np.nan), STYLE.get(word, "-"), lw=1, label=f"{br.id}")
+    top = res.max_freq / (2 * np.pi)
+    for order in camp.orders:
+        ax.plot(sp, order * camp.order_rate * sp / (2 * np.pi), color="k", lw=0.8)
+        ax.annotate(f"{order:g}×", (sp[-1], min(order * camp.order_rate * sp[-1] / (2 * np.pi), top)),
+                    fontsize=8, ha="right", va="bottom")
+    for r in camp.intersections:
+        ax.plot(r["speed_rad_s"], r["freq_hz"], "o", mfc="none", mec="k", ms=6, zorder=3)
+    ax.set_ylim(0, top)
+    ax.set_ylabel("frequency (Hz)")
+    ax.set_title(title, fontsize=10)
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label="log decrement")
+    ax2.axhline(0, color="k", lw=0.6)
+    ons = camp.onset
+    if ons.get("status") == "onset":
+        for a in (ax, ax2):
+            a.axvline(ons["speed_rad_s"], color="r", lw=0.8, ls=":")
+    ax2.set_ylabel("log decrement")
+    ax2.set_xlabel("speed (rad/s)")
+    if len(res.branches) <= 12:
+        ax2.legend(fontsize=6, ncol=6, title="mode", title_fontsize=6)
+    sec = ax.secondary_xaxis("top", functions=(lambda w: w * 60 / (2 * np.pi), lambda n: n * 2 * np.pi / 60))
+    sec.set_xlabel("speed (rpm)")
+    save(fig, path)
+
+
+def map_png(result, path: Path, title: str) -> None:
+    """Log–log critical speed map: critical speed (by index) vs bearing stiffness."""
+    fig, ax = plt.subplots(figsize=(7, 5), layout="constrained")
+    ks = result.stiffness
+    n = max((len(p.speeds) for p in result.points), default=0)
+    for i in range(n):
+        y = np.array([p.speeds[i] if len(p.speeds) > i else np.nan for p in result.points])
+        ax.loglog(ks, y, "-", color="0.5", lw=0.8)
+    for word, mk in (("forward", "^"), ("backward", "v"), ("mixed", "s"), ("line", "o")):
+        xs = [k for k, p in zip(ks, result.points) for w in p.whirl if w == word]
+        ys = [s for p in result.points for s, w in zip(p.speeds, p.whirl) if w == word]
+        if xs:
+            ax.loglog(xs, ys, mk, ms=4, ls="none", label=word)
+    ax.set_xlabel("bearing stiffness (N/m)")
+    ax.set_ylabel("critical speed (rad/s)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=8)
+    save(fig, path)

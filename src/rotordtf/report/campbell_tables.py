@@ -1,0 +1,40 @@
+"""Rows of ``campbell.csv`` and the JSON sections of ``rotordtf campbell`` (conventions.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+RPM = 60 / (2 * np.pi)
+
+CAMPBELL_COLUMNS = ["speed_rad_s", "speed_rpm", "mode", "freq_rad_s", "freq_hz", "real_rad_s", "whirl",
+                    "whirl_indicator", "log_dec", "damping_ratio", "mac", "outside_table"]
+
+
+def campbell_rows(res) -> list[dict]:
+    """One row per speed and branch present there (speed-major); ``mode`` is the branch id."""
+    rows = []
+    for i, w in enumerate(res.speeds):
+        out = ",".join(res.outside_table[i])
+        for br in res.branches:
+            lam = br.lam[i]
+            if not np.isfinite(lam):
+                continue
+            rows.append({"speed_rad_s": w, "speed_rpm": w * RPM, "mode": br.id, "freq_rad_s": lam.imag,
+                         "freq_hz": lam.imag / (2 * np.pi), "real_rad_s": lam.real, "whirl": br.whirl[i],
+                         "whirl_indicator": br.indicator[i], "log_dec": br.log_dec[i],
+                         "damping_ratio": br.damping_ratio[i],
+                         "mac": br.mac[i] if np.isfinite(br.mac[i]) else "",
+                         "outside_table": out})
+    return rows
+
+
+def branch_summary(res) -> list[dict]:
+    out = []
+    for br in res.branches:
+        p = np.flatnonzero(br.present)
+        words = sorted({w for w in br.whirl if w})
+        out.append({"mode": br.id, "first_speed_rad_s": res.speeds[p[0]], "last_speed_rad_s": res.speeds[p[-1]],
+                    "points": int(p.size), "whirl": words[0] if len(words) == 1 else "/".join(words),
+                    "min_log_dec": float(np.nanmin(br.log_dec)), "min_mac": float(np.nanmin(br.mac))
+                    if np.isfinite(br.mac).any() else None})
+    return out
