@@ -1,0 +1,150 @@
+"""`rotordtf schema`: a valid JSON Schema that accepts every catalogue model;
+docs/model-format.md documents every field of it with its unit (no drift);
+the README shows the editor header."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import jsonschema
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from rotordtf.cli import app
+
+ROOT = Path(__file__).resolve().parents[1]
+DOC = (ROOT / "docs" / "model-format.md").read_text(encoding="utf-8")
+MODELS = sorted((ROOT / "models").rglob("*.yaml"))
+UNITS = {"m": "m", "m^2": "m²", "m^4": "m⁴", "kg": "kg", "kg*m^2": "kg·m²", "kg/m^3": "kg/m³",
+         "Pa": "Pa", "N/m": "N/m", "N*s/m": "N·s/m", "rad/s": "rad/s", "1": "1", "deg": "deg",
+         "kg*m": "kg·m", "N": "N", "N*m": "N·m"}
+
+
+@pytest.fixture(scope="module")
+def schema():
+    res = CliRunner().invoke(app, ["schema"])
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.output)
+    jsonschema.Draft202012Validator.check_schema(out)
+    return out
+
+
+def test_catalogue_is_not_empty():
+    assert len(MODELS) >= 3
+
+
+@pytest.mark.parametrize("path", MODELS, ids=lambda p: p.name)
+def test_schema_accepts_every_catalogue_model(schema, path):
+    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    errors = [e.message for e in jsonschema.Draft202012Validator(schema).iter_errors(data)]
+    assert errors == []
+
+
+def test_schema_rejects_what_the_loader_rejects(schema):
+    data = yaml.safe_load((ROOT / "models" / "paper" / "shaft_disk.yaml").read_text())
+    validator = jsonschema.Draft202012Validator(schema)
+    data["rotors"][0]["segments"][0]["lenght"] = 1
+    assert not validator.is_valid(data)
+    del data["rotors"][0]["segments"][0]["lenght"]
+    data["disks"][0]["m"] = [1]
+    assert not validator.is_valid(data)
+    data["disks"][0]["m"] = "16.47 kg"
+    assert validator.is_valid(data)
+    data["include"] = ["lib.yaml"]
+    assert validator.is_valid(data)
+
+
+def _unit(prop) -> str | None:
+    """The SI unit (x-unit) of a property, looking inside anyOf/items but not $refs."""
+    if isinstance(prop, dict):
+        if "x-unit" in prop:
+            return prop["x-unit"]
+        for value in prop.values():
+            found = _unit(value) if isinstance(value, (dict, list)) else None
+            if found:
+                return found
+    elif isinstance(prop, list):
+        return next((u for u in map(_unit, prop) if u), None)
+    return None
+
+
+def _section(title: str) -> str:
+    heading = "## Top level" if title == "Model" else f"### {title}"
+    assert f"\n{heading}\n" in DOC, f"docs/model-format.md has no section '{heading}'"
+    return re.split(r"\n#+ ", DOC.split(f"\n{heading}\n", 1)[1], maxsplit=1)[0]
+
+
+def _rows(title: str) -> dict[str, list[str]]:
+    """Field name -> the cells of its table row, in the doc section of `title`."""
+    rows = {}
+    for line in _section(title).splitlines():
+        if line.startswith("| `"):
+            cells = [c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]]
+            for name in re.findall(r"`([^`]+)`", cells[0]):
+                rows[name] = cells
+    return rows
+
+
+# classes of these modules must each have a table; others (e.g. the analyses of
+# `rotordtf run`, documented with their command) are checked when they have one
+OWNED = {"rotordtf.model.schema", "rotordtf.model.segments", "rotordtf.model.disks",
+         "rotordtf.model.loads", "rotordtf.model.bearing_table"}
+
+
+def _modules() -> dict[str, str]:
+    """Class title -> module, for every pydantic class reachable from Model."""
+    import typing
+
+    from pydantic import BaseModel
+
+    from rotordtf.model import Model
+
+    found, todo = {}, [Model]
+    while todo:
+        cls = todo.pop()
+        title = cls.model_config.get("title") or cls.__name__
+        if title in found:
+            continue
+        found[title] = cls.__module__
+        for field in cls.model_fields.values():
+            stack = [field.annotation]
+            while stack:
+                tp = stack.pop()
+                if isinstance(tp, type) and issubclass(tp, BaseModel):
+                    todo.append(tp)
+                stack += list(typing.get_args(tp))
+    return found
+
+
+def _classes(schema):
+    modules = _modules()
+    yield "Model", schema
+    for definition in schema["$defs"].values():
+        title = definition.get("title")
+        if modules.get(title, "rotordtf.model.loads") in OWNED or f"\n### {title}\n" in DOC:
+            yield title, definition
+
+
+def test_every_schema_field_is_documented_with_its_unit(schema):
+    missing = []
+    for title, definition in _classes(schema):
+        rows = _rows(title)
+        for name, prop in definition.get("properties", {}).items():
+            if name not in rows:
+                missing.append(f"{title}.{name}: not in the table")
+                continue
+            unit = _unit(prop)
+            if unit is not None and UNITS[unit] not in rows[name]:
+                missing.append(f"{title}.{name}: unit {UNITS[unit]} not in {rows[name]}")
+        extra = set(rows) - set(definition.get("properties", {}))
+        missing += [f"{title}.{name}: documented but not in the schema" for name in sorted(extra)]
+    assert missing == []
+
+
+def test_readme_shows_the_editor_header_and_the_commands():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "# yaml-language-server: $schema=" in readme
+    assert "rotordtf schema" in readme and "rotordtf validate MODEL" in readme
