@@ -9,12 +9,12 @@ Nothing here is CLI-specific: a command catches ModelError, prints
 
 from .errors import ModelError
 from .loader import dump_model, load_model, loads_model
-from .schema import (Bearing, Disk, InterShaftBearing, Material, Model, Node, Operating,
-                     Rotor, Segment, Support)
+from .schema import (Bearing, Disk, Integration, InterShaftBearing, Material, Model, Node,
+                     Operating, ProfilePoint, Rotor, Segment, Step, Support)
 from .units import QuantityError, get_registry, parse_quantity
 
 __all__ = [
     "load_model", "loads_model", "dump_model", "Model", "ModelError",
-    "Material", "Node", "Segment", "Rotor", "Disk", "Bearing", "InterShaftBearing",
+    "Material", "Node", "Segment", "Step", "ProfilePoint", "Integration", "Rotor", "Disk", "Bearing", "InterShaftBearing",
     "Support", "Operating", "QuantityError", "get_registry", "parse_quantity",
 ]
