@@ -74,3 +74,11 @@ def test_bad_model_file_exits_2_with_location(tmp_path):
     res = run("critical", bad)
     assert res.exit_code == 2
     assert "bad.yaml:" in res.output and "Traceback" not in res.output
+
+
+def test_reports_are_ordinary_readable_files(tmp_path):
+    import stat
+
+    assert run("critical", "models/paper/shaft_disk.yaml", "--max-speed", "600", "--out", tmp_path).exit_code == 0
+    mode = stat.S_IMODE((tmp_path / "critical.csv").stat().st_mode)
+    assert mode & 0o044 == 0o044  # group and others can read (default umask 022)

@@ -350,12 +350,10 @@ def moment_profiles(system: System, model, exc: Excitation, speed: float,
             # the end point belongs to this segment: step just inside so the state is the left limit
             states = np.array([system.state_at(x, s, speed, ri, min(z, z1)) for z in zz])
             e = ellipse(states[:, 5], states[:, 7])  # (Mx, My): same ellipse algebra
-            d_outer = getattr(seg, "d_outer", None)
-            inertia = getattr(seg, "inertia", None)
-            if d_outer is not None and inertia:
-                sig = e.major * (d_outer / 2) / inertia
-            else:
-                sig = np.full(len(zz), np.nan)
+            # outer-fibre geometry of the span at each z (stepped and tapered shafts included);
+            # NaN inside rigid parts and where the section was given by A and I only
+            fibres = [system.fibre_at(ri, min(z, z1)) for z in zz]
+            sig = np.array([np.nan if f is None else m * f[0] / f[1] for f, m in zip(fibres, e.major)])
             zs.append(zz)
             segs += [seg.id] * len(zz)
             mom.append(e.major)
