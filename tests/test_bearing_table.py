@@ -129,3 +129,34 @@ def test_table_accepts_units():
     tab = loads_model(with_b1(line)).bearings[0].table
     assert tab.speed[1] == pytest.approx(1047.1975511965977)
     assert tab.kxx[0] == pytest.approx(1.7512683524647644e7)
+
+
+def varying_model():
+    line = ("  - {id: B1, node: n0, table: {speed: [0, 300, 600, 900, 1200],"
+            " kxx: [2e6, 4e6, 8e6, 1.2e7, 1.5e7], kyy: [2e6, 4e6, 8e6, 1.2e7, 1.5e7]}}\n")
+    return loads_model(with_b1(line))
+
+
+def test_critical_speeds_with_a_table_are_consistent_with_the_constants_there():
+    from rotordtf.analysis.critical import critical_speeds
+    from rotordtf.dtf.system import speed_table
+
+    model = varying_model()
+    res = critical_speeds(model, max_speed=1000.0)
+    assert len(res.speeds) >= 4
+    tab = speed_table(model.bearings[0])
+    for w in res.speeds:
+        k = tab.evaluate([w])[0]
+        line = f"  - {{id: B1, node: n0, kxx: {float(k[0])!r}, kyy: {float(k[3])!r}}}\n"
+        const = critical_speeds(loads_model(with_b1(line)), max_speed=1000.0)
+        assert np.min(np.abs(const.speeds - w)) < 1e-8 * w
+
+
+def test_campbell_intersections_with_a_table_equal_critical():
+    from rotordtf.analysis.campbell import campbell
+    from rotordtf.analysis.critical import critical_speeds
+
+    model = varying_model()
+    crit = critical_speeds(model, max_speed=1000.0)
+    camp = campbell(model, np.linspace(0, 1000, 21), max_freq=1200.0)
+    np.testing.assert_allclose([r["speed_rad_s"] for r in camp.intersections_undamped], crit.speeds, rtol=1e-6)

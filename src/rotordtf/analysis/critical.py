@@ -69,6 +69,10 @@ def critical_speeds(model, max_speed: float | None = None, sync_rotor: str | Non
     if name not in names:
         raise ValueError(f"unknown rotor '{name}' (rotors: {', '.join(names)})")
     ratio = model.rotors[names.index(name)].ratio
+    if any(getattr(b, "table", None) is not None for b in [*model.bearings, *model.intershaft_bearings]):
+        from .critical_tables import critical_speeds_tabulated  # tables: searched piece by piece
+
+        return critical_speeds_tabulated(model, max_speed, sync_rotor, count)
     if max_speed is None:
         count = DEFAULT_COUNT if count is None else count
         w = 10 * first_estimate(model)

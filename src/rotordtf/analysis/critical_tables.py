@@ -1,0 +1,87 @@
+"""Undamped critical speeds of a model with speed-dependent bearings (tables).
+
+The critical speed search works in the complex Ω-plane (``critical.py``),
+which needs ``Ω ↦ M(jrΩ, Ω)`` analytic.  A table interpolated at ``Re Ω`` is
+not, so the search is split at the table speeds: between two consecutive
+breaks (in reference speed, ``table speed / rate``) every table is one
+polynomial piece (cubic for PCHIP, linear), and that piece continued to
+complex Ω is entire.  Each interval ``[a, b]`` is searched with its own
+frozen pieces (``System(pieces_at=…)``) in a box slightly wider than the
+interval, and only the real zeros with ``a ≤ Ω < b`` are kept — they are
+exactly the speeds where the interpolated table gives a critical speed.
+Beyond the last table speed the end values are held (constant, analytic),
+and those critical speeds carry a warning.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..dtf.system import System, table_breaks, table_outside
+from . import nep
+from .critical import DEFAULT_COUNT, REAL_TOL, CriticalResult
+from .eigen import classify, first_estimate
+from .functions import SyncFunction
+
+
+def _search(model, w: float, ratio: float):
+    rmax = max(abs(r.ratio) for r in model.rotors)
+    breaks = [b for b in table_breaks(model) if 1e-6 * w < b < w]
+    edges = [1e-6 * w] + breaks + [w]
+    found, system = [], None
+    for a, b in zip(edges, edges[1:]):
+        system = System(model, 1.2 * abs(ratio) * w, 1.2 * rmax * w, damped=False, pieces_at=0.5 * (a + b))
+        fn = SyncFunction(system, ratio)
+        pad = 1e-3 * (b - a)
+        box = nep.Box(max(a - pad, 0.5e-6 * w), b + pad, -0.1 * w, 0.1 * w)
+        for zr in nep.find_zeros(fn, box):
+            x = zr.z.real
+            last = b == edges[-1]
+            if abs(zr.z.imag) <= REAL_TOL * abs(zr.z) and a <= x and (x < b or (last and x <= b)):
+                found.append((zr, system))
+    return found, system
+
+
+def critical_speeds_tabulated(model, max_speed: float | None = None, sync_rotor: str | None = None,
+                              count: int | None = None) -> CriticalResult:
+    """As ``critical.critical_speeds``, for models whose bearings have speed tables."""
+    names = [r.name for r in model.rotors]
+    name = names[0] if sync_rotor is None else sync_rotor
+    if name not in names:
+        raise ValueError(f"unknown rotor '{name}' (rotors: {', '.join(names)})")
+    ratio = model.rotors[names.index(name)].ratio
+    if max_speed is None:
+        count = DEFAULT_COUNT if count is None else count
+        w = 10 * first_estimate(model)
+        for _ in range(40):
+            found, system = _search(model, w, ratio)
+            if len(found) >= count:
+                break
+            w *= 2.0
+    else:
+        w = float(max_speed)
+        found, system = _search(model, w, ratio)
+    speeds, words, inds, shapes, warnings = [], [], [], [], []
+    for zr, sysm in found:
+        vecs, ws, ins = classify(sysm, zr, 1.0)
+        for vec, word, ind in zip(vecs, ws, ins):
+            speeds.append(zr.z.real)
+            words.append(word)
+            inds.append(ind)
+            shapes.append(vec)
+    for s in speeds:
+        out = table_outside(model, s)
+        if out:
+            warnings.append(f"critical speed {s:.8g} rad/s is outside the table of {', '.join(out)} "
+                            "(end values held)")
+    order = np.argsort(speeds, kind="stable")
+    return CriticalResult(
+        speeds=np.array(speeds)[order] if speeds else np.empty(0),
+        whirl=[words[i] for i in order],
+        whirl_indicator=np.array(inds)[order] if inds else np.empty(0),
+        shapes=np.array(shapes)[order] if shapes else np.empty((0, len(system.keep))),
+        sync_rotor=name,
+        max_speed=w,
+        system=system,
+        warnings=warnings,
+    )
