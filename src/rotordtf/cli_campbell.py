@@ -51,6 +51,7 @@ def campbell(
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Write campbell.png."),
 ):
     """Campbell diagram: every mode below F tracked over the speeds (verified), stability, order lines."""
+    from .analysis.campbell import MAC_MIN, MAX_DEPTH
     from .analysis.campbell import campbell as run
     from .report import campbell_plots, campbell_tables, writers
 
@@ -81,7 +82,7 @@ def campbell(
                 "system": "damped" if res.damped else "undamped",
                 "search_region": {"imag_min_rad_s": 1e-6 * res.max_freq, "imag_max_rad_s": res.max_freq,
                                   "real_min_rad_s": -res.max_freq, "real_max_rad_s": res.max_freq},
-                "tracking": {"mac_min": 0.8, "verification": "argument-principle count of the search "
+                "tracking": {"mac_min": MAC_MIN, "max_halvings": MAX_DEPTH, "verification": "argument-principle count of the search "
                              "region at every speed; re-solved where it disagrees"}}
     results = {"branches": campbell_tables.branch_summary(res), "intersections": camp.intersections,
                "intersections_undamped": camp.intersections_undamped,

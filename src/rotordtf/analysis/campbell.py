@@ -182,6 +182,12 @@ class Tracker:
         u, v = _uv(self.system, self.system.unscale(x))
         return whirl.mode_whirl(u, self.sense * np.sign(lam.imag or 1.0) * v)
 
+    def _nudge(self, attempt: int) -> None:
+        """Move the top (and sides) of the box by a relative 1e-7 · (attempt + 1), alternating."""
+        f = self.F * (1 + (-1) ** attempt * 1e-7 * (attempt + 1))
+        self.box = nep.Box(-f, f, 1e-6 * self.F, f)
+        self.warnings.append(f"search box edge moved to {f:.10g} rad/s (an eigenvalue on the edge)")
+
     def in_box(self, lam: complex) -> bool:
         return bool(np.isfinite(lam)) and self.box.contains(complex(lam))
 
@@ -242,14 +248,26 @@ class Tracker:
     def verify(self, active: list[dict], speed: float, new_id) -> list[dict]:
         """Count the box; on disagreement re-solve and match (new branches get ``new_id()``)."""
         active = [a for a in active if self.trackable(a["lam"])]
+        n = -1
+        for attempt in range(4):
+            try:
+                n = self.count(speed)
+                break
+            except nep.RootOnContour:  # an eigenvalue on the top edge: move it by a hair
+                self._nudge(attempt)
+            except nep.SearchFailed:
+                break
         inside = sum(self.in_box(a["lam"]) for a in active)
-        try:
-            n = self.count(speed)
-        except (nep.RootOnContour, nep.SearchFailed):
-            n = -1
         if n == inside:
             return active
-        zeros = self.full_solve(speed)
+        for attempt in range(4):
+            try:
+                zeros = self.full_solve(speed)
+                break
+            except nep.RootOnContour:
+                self._nudge(attempt)
+        else:
+            raise nep.SearchFailed(f"an eigenvalue stays on the edge of the search box at {speed:.8g} rad/s")
         from scipy.optimize import linear_sum_assignment
 
         cand = [a for a in active if self.in_box(a["lam"])]
