@@ -96,3 +96,41 @@ def test_response_inside_segment_equals_node_placed_there():
         node = nodal_shape(split, k)["n1"]
         ratio = node[0] / inside[0] if abs(inside[0]) > abs(inside[2]) else node[2] / inside[2]
         np.testing.assert_allclose(node, ratio * inside, atol=1e-9 * np.abs(inside).max())
+
+
+def test_estimates_path_and_contour_path_agree():
+    """The fast path (quadratic-model estimates + Newton + exact count) and the
+    full contour solver find the same eigenvalues of the damped dual rotor."""
+    from rotordtf.analysis import eigen as E
+    from rotordtf.analysis import nep
+    from rotordtf.analysis.functions import EigenFunction
+
+    model = load_model("models/paper/dual_rotor.yaml")
+    f, system = E._band_for(model, 1000.0, 1500.0, 8)
+    fn = EigenFunction(system, 1000.0)
+    fast = E._from_estimates(fn, E.search_box(f))
+    full = nep.find_zeros(fn, E.search_box(f))
+    assert fast is not None
+    np.testing.assert_allclose([z.z for z in fast], [z.z for z in full], rtol=1e-11)
+
+
+def test_a_missing_estimate_is_caught_by_the_count(monkeypatch):
+    from rotordtf.analysis import eigen as E
+    from rotordtf.analysis import guess
+
+    model = load_model("models/paper/shaft_disk.yaml")
+    honest = eigen(model, 300.0, modes=6)
+    real = guess.estimates
+
+    def drop_third(system, speed, vectors=False):
+        lam, vec = real(system, speed, vectors=True)
+        keep = np.arange(len(lam)) != 2
+        return (lam[keep], vec[:, keep]) if vectors else lam[keep]
+
+    monkeypatch.setattr(guess, "estimates", drop_third)
+    f, system = E._band_for(model, 300.0, 300.0, 6)
+    from rotordtf.analysis.functions import EigenFunction
+
+    assert E._from_estimates(EigenFunction(system, 300.0), E.search_box(f)) is None
+    crippled = eigen(model, 300.0, modes=6)  # falls back to the contour solver
+    np.testing.assert_allclose(crippled.eigenvalues, honest.eigenvalues, rtol=1e-11)

@@ -5,7 +5,11 @@ Search region (documented in docs/design.md): every eigenvalue ``λ`` with
     h ≤ Im λ ≤ F   and   -F ≤ Re λ ≤ F,      h = 1e-6 F,
 
 i.e. every oscillating mode up to ``F`` whose damping ratio is at most about
-0.7 at the top of the band (and any unstable one).  Roots in the lower half
+0.7 at the top of the band (and any unstable one).  Estimates from the
+consistent quadratic model (``guess``) are polished by Newton's method on
+the exact system and accepted only if the argument-principle count of the
+region equals their number; otherwise the full contour solver (``nep``)
+finds every zero.  Roots in the lower half
 plane are the conjugates.  Rigid-body modes (``λ = 0``) are found separately
 from the null space of ``M(0)``.  With no ``max_freq``, ``F`` grows by ×4 from
 a low estimate until the region holds at least ``modes`` eigenvalues
@@ -20,7 +24,7 @@ import numpy as np
 
 from ..dtf.pieces import elements
 from ..dtf.system import System
-from . import nep, whirl
+from . import guess, nep, whirl
 from .functions import EigenFunction
 
 DEFAULT_MODES = 10
@@ -154,24 +158,57 @@ def search_box(f: float) -> nep.Box:
 
 
 def _band_for(model, speed: float, max_s_speed: float, modes: int) -> tuple[float, System]:
-    """Smallest band (within 10 %) holding ``modes`` eigenvalues, and a System for it.
+    """A band holding about ``modes`` eigenvalues, and a System for it.
 
-    ``F`` grows ×4 from a low estimate until the count reaches ``modes``, then
-    is bisected (geometrically) down with the same System, so the final
-    search does not solve for many roots above the ones asked for.
+    ``F`` grows ×4 from a low estimate until the quadratic model (``guess``)
+    — or, where it does not apply, the exact count — reaches ``modes + 1``;
+    ``F`` is then set midway between the ``modes``-th and the next estimate,
+    so the search does not solve for many roots above the ones asked for.
     """
-    f = first_estimate(model)
+    f = 2e3 * first_estimate(model)  # twice the lowest pinned–pinned shaft frequency
     for _ in range(40):
         system = System(model, 1.5 * f, max_s_speed)
-        counter = nep.ContourCounter(EigenFunction(system, speed))
-        if counter.count(search_box(f)) >= modes:
-            break
+        est = guess.estimates(system, speed)
+        if est is not None:
+            est = est[(est.imag <= f) & (np.abs(est.real) <= f)]
+            if len(est) > modes:
+                return 0.5 * (est[modes - 1].imag + est[modes].imag), system
+        elif nep.ContourCounter(EigenFunction(system, speed)).count(search_box(f)) > modes:
+            return f, system
         f *= 4.0
-    lo, hi = f / 4, f
-    while hi / lo > 1.1:
-        mid = np.sqrt(lo * hi)
-        lo, hi = (lo, mid) if counter.count(search_box(mid)) >= modes else (mid, hi)
-    return 1.02 * hi, system
+    return f, system
+
+
+def _from_estimates(fn: EigenFunction, box: nep.Box) -> list[nep.Zero] | None:
+    """Zeros in ``box`` by Newton from the quadratic model's estimates, verified by
+    the exact count of ``box``; None (use the contour solver) if anything disagrees."""
+    est, x0 = guess.estimates(fn.system, fn.speed, vectors=True)
+    if est is None:
+        return None
+    sel = (est.imag <= 1.05 * box.y1) & (est.imag >= 0.5 * box.y0) & (np.abs(est.real) <= 1.05 * box.x1)
+    if not sel.any():
+        return None
+    z, _, ok = nep.newton_batch(fn, est[sel], x0[:, sel])
+    z = z[ok & np.isfinite(z)]
+    inside = np.array([box.contains(complex(v)) for v in z], bool)
+    z = z[inside]
+    zeros = []
+    for g in nep.cluster(z, 1e-8 * max(box.y1, 1.0)):
+        zc = complex(np.mean(z[g]))
+        if len(g) > 1:
+            r = 1e-6 * abs(zc)
+            if nep.circle_count(fn, zc, r, nep.circle_samples(fn, zc, r, 16)[2]) != len(g):
+                return None
+        zeros.append(nep.Zero(zc, len(g), np.empty((fn.n, 0))))
+    try:
+        total = nep.ContourCounter(fn).count(box)
+    except (nep.RootOnContour, nep.SearchFailed):
+        return None
+    if total != sum(zr.multiplicity for zr in zeros):
+        return None
+    for zr in zeros:
+        zr.vectors, zr.residual = nep.null_space(fn, zr.z, zr.multiplicity)
+    return sorted(zeros, key=lambda zr: (zr.z.imag, zr.z.real))
 
 
 def eigen(model, speed: float = 0.0, max_freq: float | None = None,
@@ -191,7 +228,9 @@ def eigen(model, speed: float = 0.0, max_freq: float | None = None,
         f = float(max_freq)
         system = System(model, 1.5 * f, max_s_speed)
     fn = EigenFunction(system, speed)
-    zeros = nep.find_zeros(fn, search_box(f))
+    zeros = _from_estimates(fn, search_box(f))
+    if zeros is None:
+        zeros = nep.find_zeros(fn, search_box(f))
     lam, vecs, words, inds = [], [], [], []
     for zr in zeros:
         v, w, i = classify(system, zr, spin_sense(model) * np.sign(zr.z.imag or 1.0))

@@ -35,6 +35,14 @@ class EigenFunction:
         ab = self.system.band(*self.args(z))[0]
         return banded.band_matvec(ab, self.system.kl, self.system.ku, x)
 
+    def factors_band(self, z):
+        """Band storage of M at each z (for matrix-vector products)."""
+        return self.system.band(*self.args(z))
+
+    def band_matvec(self, ab, x):
+        """``M x`` from one band storage of ``factors_band``."""
+        return banded.band_matvec(ab, self.system.kl, self.system.ku, x)
+
     def factors(self, z):
         ab = self.system.band(*self.args(z))
         return [banded.factor(a, self.system.kl, self.system.ku) for a in ab]

@@ -411,3 +411,42 @@ def split(counter: ContourCounter, b: Box, c: int, depth: int) -> list[tuple[Box
         if sum(counts) == c:
             return list(zip(kids, counts))
     raise SearchFailed(f"counts of the halves of {b} never added up to {c}")
+
+
+def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float = 1e-14,
+                 max_iter: int = 30) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``newton`` for many eigenpairs at once (one batched evaluation per iteration).
+
+    ``zs`` (m,) estimates, ``xs`` (n, m) vectors.  Returns the polished
+    values, vectors and a converged flag per pair.
+    """
+    zs = np.array(zs, complex)
+    xs = np.array(xs, complex)
+    ws = xs.copy()
+    done = np.zeros(len(zs), bool)
+    for _ in range(max_iter):
+        act = np.flatnonzero(~done)
+        if act.size == 0:
+            break
+        z = zs[act]
+        h = 1e-6 * np.maximum(np.abs(z), 1e-8)
+        lus = fn.factors(z)
+        plus = fn.factors_band(z + h)
+        minus = fn.factors_band(z - h)
+        for k, i in enumerate(act):
+            lu = lus[k]
+            if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
+                done[i] = True  # exactly singular: the zero to machine precision
+                continue
+            dmx = (fn.band_matvec(plus[k], xs[:, i]) - fn.band_matvec(minus[k], xs[:, i])) / (2 * h[k])
+            u = lu.solve(dmx)
+            denom = np.vdot(ws[:, i], u)
+            if denom == 0 or not np.isfinite(denom):
+                zs[i], done[i] = np.nan, True
+                continue
+            step = np.vdot(ws[:, i], xs[:, i]) / denom
+            zs[i] -= step
+            xs[:, i] = u / np.linalg.norm(u)
+            if abs(step) <= tol * max(abs(zs[i]), 1.0):
+                done[i] = True
+    return zs, xs, done

@@ -1,0 +1,111 @@
+"""Initial eigenvalue estimates from the consistent quadratic model of the exact system.
+
+The Taylor coefficients of a span's exact dynamic stiffness ``D(s)`` at
+``s = 0`` are the classic stiffness, gyroscopic and consistent-mass matrices
+(``D ≈ K + s Ω G − s² M``), so assembling them over the nodes of a
+``System`` (its span junctions included) gives a finite-element-like
+quadratic eigenproblem ``(K + s C + s² M) a = 0`` whose low eigenvalues are
+close to the exact ones.  They only seed Newton's method on the exact
+``M(s)``; correctness comes from the verification count (``eigen``).
+The coefficients are taken by the trapezoidal rule on a circle, inside the
+radius where ``D`` is analytic (spans are short: their first clamped–clamped
+frequency lies far beyond the analysis band).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+from ..dtf.segment import stiffness_from_transfer
+from ..dtf.system import NDOF, System
+
+POINTS = 8
+
+
+def _coefficients(values: np.ndarray, w: np.ndarray, radius: float) -> list[np.ndarray]:
+    """Taylor coefficients 0, 1, 2 from samples at ``radius · w`` (values (points, d, d))."""
+    return [np.tensordot(w ** (-k), values, axes=(0, 0)) / len(w) / radius**k for k in range(3)]
+
+
+def quadratic_model(system: System, speed: float):
+    """``(K, C, M, keep)`` over node displacements (physical units), or None.
+
+    None when a span has no dynamic stiffness (rigid bodies), where this
+    model does not apply.  ``keep`` masks the unknowns left by the supports.
+    """
+    if any(sp.piece.kind == "rigid" for sp in system.spans):
+        return None
+    radius = 0.25 * system.max_s
+    w = np.exp(2j * np.pi * np.arange(POINTS) / POINTS)
+    s = radius * w
+    sp_speed = np.full(POINTS, speed, complex)
+    n = NDOF * len(system.nodes)
+    mats = [np.zeros((n, n), complex) for _ in range(3)]
+
+    def scatter(idx, coef):
+        for m, c in zip(mats, coef):
+            m[np.ix_(idx, idx)] += c
+
+    dof = lambda node: NDOF * node + np.arange(NDOF)  # noqa: E731
+    for sp in system.spans:
+        d = stiffness_from_transfer(sp.transfer(s, sp_speed))
+        scatter(np.concatenate([dof(sp.start), dof(sp.end)]), _coefficients(d, w, radius))
+    for part in system.parts:
+        idx = np.concatenate([dof(system.node_index[nd]) for nd in part.nodes])
+        scatter(idx, _coefficients(part.value(s, sp_speed, system.damped), w, radius))
+    keep = np.ones(n, bool)
+    for sup in system.model.supports:
+        keep[dof(system.node_index[sup.node])[[0, 2]]] = False
+    k, c, m = (x[np.ix_(keep, keep)] for x in mats)
+    return k, c, m, keep
+
+
+def estimates(system: System, speed: float, vectors: bool = False):
+    """Eigenvalue estimates with ``Im > 0`` (rad/s), sorted by frequency, or None.
+
+    With ``vectors``, also the matching start vectors for Newton on the exact
+    system (``system.n`` × m, scaled unknowns; see :func:`bordered_vectors`).
+    """
+    model = quadratic_model(system, speed)
+    if model is None:
+        return (None, None) if vectors else None
+    k, c, m, keep = model
+    n = k.shape[0]
+    eye, zero = np.eye(n), np.zeros((n, n))
+    a = np.block([[zero, eye], [-k, -c]])
+    b = np.block([[eye, zero], [zero, m]])
+    if not vectors:
+        lam = scipy.linalg.eigvals(a, b)
+        sel = np.isfinite(lam) & (lam.imag > 0)
+        lam = lam[sel]
+        return lam[np.argsort(lam.imag)]
+    lam, vec = scipy.linalg.eig(a, b)
+    sel = np.isfinite(lam) & (lam.imag > 0)
+    lam, vec = lam[sel], vec[:n, sel]
+    order = np.argsort(lam.imag)
+    lam, vec = lam[order], vec[:, order]
+    nodal = np.zeros((len(keep), len(lam)), complex)
+    nodal[keep] = vec
+    return lam, bordered_vectors(system, speed, lam, nodal)
+
+
+def bordered_vectors(system: System, speed: float, lam: np.ndarray, nodal: np.ndarray) -> np.ndarray:
+    """Unknown vectors of the exact system from nodal displacements at estimates ``lam``.
+
+    Each span's start force follows from its end displacements exactly,
+    ``σ = Tas⁻¹ (a_j − Taa a_i)`` at ``s = λ``; only the nodes' force balance
+    is then off, by the estimate's error.  ``nodal`` is (4 × nodes, m),
+    physical, in node order.
+    """
+    full = np.zeros((len(system.keep), len(lam)), complex)
+    for i in range(len(system.nodes)):
+        full[system._dofs(i)] = nodal[NDOF * i: NDOF * (i + 1)]
+    t = system.span_transfers(lam, np.full(len(lam), speed, complex))  # (nspan, m, 8, 8)
+    for k, sp in enumerate(system.spans):
+        ai, aj = full[system._dofs(sp.start)].T, full[system._dofs(sp.end)].T  # (m, 4)
+        rhs = aj - np.einsum("mij,mj->mi", t[k, :, :4, :4], ai)
+        full[system._dofs(sp.block)] = np.linalg.solve(t[k, :, :4, 4:], rhs[..., None])[..., 0].T
+    scaled = full * system.unknown_scale[:, None]
+    out = scaled[system.keep]
+    return out / np.linalg.norm(out, axis=0, keepdims=True)
