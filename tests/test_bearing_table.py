@@ -60,12 +60,12 @@ def test_system_values_equal_constants_at_table_speeds():
 
 def test_speed_outside_the_table_warns():
     model = loads_model(with_b1(table_line()))
-    with pytest.warns(TableWarning, match="outside its table"):
-        eigen(model, 1800.0, max_freq=3000.0)
+    res = eigen(model, 1800.0, max_freq=3000.0)  # collected into the result, not a raw warning
+    assert any("outside its table" in w for w in res.warnings)
     assert table_outside(model, 1800.0) == ["B1"] and table_outside(model, 700.0) == []
     with warnings.catch_warnings():
         warnings.simplefilter("error", TableWarning)
-        eigen(model, 1500.0, max_freq=3000.0)  # the end of the table is inside
+        assert eigen(model, 1500.0, max_freq=3000.0).warnings == []  # the end of the table is inside
 
 
 def test_outside_values_are_held_and_interpolation_is_shape_preserving():
@@ -160,3 +160,22 @@ def test_campbell_intersections_with_a_table_equal_critical():
     crit = critical_speeds(model, max_speed=1000.0)
     camp = campbell(model, np.linspace(0, 1000, 21), max_freq=1200.0)
     np.testing.assert_allclose([r["speed_rad_s"] for r in camp.intersections_undamped], crit.speeds, rtol=1e-6)
+
+
+def test_eigen_outside_a_table_reports_a_warning_not_a_raw_python_warning(recwarn):
+    from rotordtf.analysis.eigen import eigen
+    from rotordtf.model import loads_model
+
+    text = """name: tab
+materials: {st: {E: 2e11, rho: 7800}}
+rotors:
+  - name: r
+    nodes: [{id: a, z: 0}, {id: b, z: 0.5}]
+    segments: [{id: s, from: a, to: b, material: st, d_outer: 0.04}]
+bearings:
+  - {id: B1, node: a, kyy: 1e7, table: {speed: [0, 100], kxx: [1e7, 2e7]}}
+  - {id: B2, node: b, kxx: 1e7, kyy: 1e7}
+"""
+    res = eigen(loads_model(text), 500.0, modes=2)
+    assert any("B1" in w for w in res.warnings)
+    assert not [w for w in recwarn if "table" in str(w.message).lower()]

@@ -20,8 +20,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import warnings
+
 import numpy as np
 
+from ..dtf.lumped import TableWarning
 from ..dtf.pieces import elements
 from ..dtf.system import System
 from . import guess, nep, whirl
@@ -218,7 +221,18 @@ def eigen(model, speed: float = 0.0, max_freq: float | None = None,
     ``max_freq`` (rad/s) bounds the region; without it the band grows until
     it holds ``modes`` eigenvalues (default 10).  ``modes`` keeps the lowest
     ones.  Raises :class:`nep.SearchFailed` if the zeros cannot be resolved.
+    Bearing tables read outside their speed range hold their end values; the
+    result's ``warnings`` say so.
     """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", TableWarning)
+        res = _eigen(model, speed, max_freq, modes)
+    res.warnings += sorted({str(w.message) for w in caught if issubclass(w.category, TableWarning)})
+    return res
+
+
+def _eigen(model, speed: float, max_freq: float | None, modes: int | None) -> EigenResult:
+    """Implementation of :func:`eigen` (warnings not collected)."""
     speed = float(speed)
     max_s_speed = abs(speed) * max(abs(r.ratio) for r in model.rotors)
     if max_freq is None:
