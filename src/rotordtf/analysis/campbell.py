@@ -33,7 +33,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..dtf import banded
 from ..dtf.system import System, table_outside
 from . import nep, whirl
 from .eigen import _uv, spin_sense
@@ -108,7 +107,7 @@ class Tracker:
         red = sysm.reduced[node_dofs]
         self.node_mask = red[red >= 0]  # reduced indices of the nodal displacements
         self.sense = spin_sense(model)
-        self.stats = {"newton_iterations": 0, "newton_solves": 0, "counts": 0, "full_solves": 0,
+        self.stats = {"newton_solves": 0, "counts": 0, "full_solves": 0,
                       "substeps": 0}
         self.warnings: list[str] = []
 
@@ -117,44 +116,12 @@ class Tracker:
 
     # ---------------------------------------------------------------- Newton
     def newton(self, speed: float, z, x, tol: float = 1e-14, max_iter: int = 30):
-        """Batched ``nep.newton``: every (z_k, x_k) at one speed.  Returns z, x, ok."""
-        sysm, kl, ku = self.system, self.system.kl, self.system.ku
-        z = np.array(z, complex).copy()
-        x = np.array(x, complex).reshape(len(z), -1).copy()
-        x /= np.linalg.norm(x, axis=1, keepdims=True)
-        w = x.copy()
-        last = np.full(len(z), np.inf)
-        done = np.zeros(len(z), bool)
-        exact = np.zeros(len(z), bool)
+        """Batched Newton (``nep.newton_batch``) for every (z_k, x_k) at one speed: z, x (rows), ok."""
+        z = np.array(z, complex)
+        x = np.array(x, complex).reshape(len(z), -1)
         self.stats["newton_solves"] += len(z)
-        for _ in range(max_iter):
-            act = np.flatnonzero(~done)
-            if act.size == 0:
-                break
-            za = z[act]
-            h = 1e-6 * np.maximum(np.abs(za), 1e-8)
-            ab = sysm.band(np.concatenate([za, za + h, za - h]), speed)
-            m = len(act)
-            self.stats["newton_iterations"] += m
-            for q, k in enumerate(act):
-                lu = banded.factor(ab[q], kl, ku)
-                if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
-                    done[k] = exact[k] = True
-                    continue
-                dmx = banded.band_matvec(ab[m + q] - ab[2 * m + q], kl, ku, x[k]) / (2 * h[q])
-                u = lu.solve(dmx)
-                denom = np.vdot(w[k], u)
-                if denom == 0 or not np.isfinite(denom):
-                    done[k] = True
-                    continue
-                step = np.vdot(w[k], x[k]) / denom
-                z[k] -= step
-                x[k] = u / np.linalg.norm(u)
-                last[k] = abs(step)
-                if last[k] <= tol * max(abs(z[k]), 1.0):
-                    done[k] = True
-        ok = exact | (np.isfinite(z) & (last <= 1e-9 * np.maximum(np.abs(z), 1.0)))
-        return z, x, ok
+        z, xs, ok = nep.newton_batch(self.fn(speed), z, x.T, tol=tol, max_iter=max_iter)
+        return z, xs.T, ok
 
     # ------------------------------------------------------- verified pieces
     def count(self, speed: float) -> int:

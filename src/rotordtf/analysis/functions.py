@@ -39,6 +39,10 @@ class EigenFunction:
         """Band storage of M at each z (for matrix-vector products)."""
         return self.system.band(*self.args(z))
 
+    def factor_band(self, ab):
+        """Banded LU of one band storage of ``factors_band``."""
+        return banded.factor(ab, self.system.kl, self.system.ku)
+
     def band_matvec(self, ab, x):
         """``M x`` from one band storage of ``factors_band``."""
         return banded.band_matvec(ab, self.system.kl, self.system.ku, x)

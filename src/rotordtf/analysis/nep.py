@@ -415,38 +415,42 @@ def split(counter: ContourCounter, b: Box, c: int, depth: int) -> list[tuple[Box
 
 def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float = 1e-14,
                  max_iter: int = 30) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``newton`` for many eigenpairs at once (one batched evaluation per iteration).
+    """``newton`` for many eigenpairs at once: one batched evaluation per iteration.
 
     ``zs`` (m,) estimates, ``xs`` (n, m) vectors.  Returns the polished
-    values, vectors and a converged flag per pair.
+    values, vectors (n, m) and a converged flag per pair (the last step below
+    1e-9 relative, or ``M`` exactly singular there).
     """
-    zs = np.array(zs, complex)
-    xs = np.array(xs, complex)
-    ws = xs.copy()
-    done = np.zeros(len(zs), bool)
+    z = np.array(zs, complex).copy()
+    x = np.array(xs, complex).T.copy()  # rows: one vector per pair
+    x /= np.linalg.norm(x, axis=1, keepdims=True)
+    w = x.copy()
+    last = np.full(len(z), np.inf)
+    done = np.zeros(len(z), bool)
+    exact = np.zeros(len(z), bool)
     for _ in range(max_iter):
         act = np.flatnonzero(~done)
         if act.size == 0:
             break
-        z = zs[act]
-        h = 1e-6 * np.maximum(np.abs(z), 1e-8)
-        lus = fn.factors(z)
-        plus = fn.factors_band(z + h)
-        minus = fn.factors_band(z - h)
-        for k, i in enumerate(act):
-            lu = lus[k]
+        za = z[act]
+        h = 1e-6 * np.maximum(np.abs(za), 1e-8)
+        ab = fn.factors_band(np.concatenate([za, za + h, za - h]))
+        m = len(act)
+        for q, k in enumerate(act):
+            lu = fn.factor_band(ab[q])
             if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
-                done[i] = True  # exactly singular: the zero to machine precision
+                done[k] = exact[k] = True  # exactly singular: the zero to machine precision
                 continue
-            dmx = (fn.band_matvec(plus[k], xs[:, i]) - fn.band_matvec(minus[k], xs[:, i])) / (2 * h[k])
-            u = lu.solve(dmx)
-            denom = np.vdot(ws[:, i], u)
+            u = lu.solve(fn.band_matvec(ab[m + q] - ab[2 * m + q], x[k]) / (2 * h[q]))
+            denom = np.vdot(w[k], u)
             if denom == 0 or not np.isfinite(denom):
-                zs[i], done[i] = np.nan, True
+                done[k] = True
                 continue
-            step = np.vdot(ws[:, i], xs[:, i]) / denom
-            zs[i] -= step
-            xs[:, i] = u / np.linalg.norm(u)
-            if abs(step) <= tol * max(abs(zs[i]), 1.0):
-                done[i] = True
-    return zs, xs, done
+            step = np.vdot(w[k], x[k]) / denom
+            z[k] -= step
+            x[k] = u / np.linalg.norm(u)
+            last[k] = abs(step)
+            if last[k] <= tol * max(abs(z[k]), 1.0):
+                done[k] = True
+    ok = exact | (np.isfinite(z) & (last <= 1e-9 * np.maximum(np.abs(z), 1.0)))
+    return z, x.T, ok
