@@ -1,0 +1,211 @@
+"""What a study gathers at each point (``--collect``), as fixed CSV columns.
+
+- ``critical`` or ``critical:N`` (default N = 4): undamped synchronous critical
+  speeds (``analysis.critical.critical_speeds``), columns ``n_critical``
+  (how many were found in the searched range), then for k = 1..N
+  ``critK_rad_s, critK_rpm, critK_whirl`` (empty where fewer were found).
+  Options: ``max_speed`` (rad/s; default: the range grows until N are in
+  it), ``sync_rotor``.
+- ``eigen:N``: the N lowest eigenvalues at ``speed`` (``analysis.eigen.eigen``),
+  columns ``eigK_freq_hz, eigK_damping_ratio, eigK_whirl``.  Options:
+  ``speed`` (rad/s, default 0), ``max_freq``.
+- ``peaks`` or ``peaks:N`` (default N = 4), if ``rotordtf.analysis.harmonic``
+  is installed: the unbalance response peaks of the model's unbalances over
+  ``speeds`` (a speed grid, required), at ``at`` (locations; default every
+  disk node), the N largest by amplitude sorted by speed:
+  ``peakK_rad_s, peakK_amplitude_m, peakK_location, peakK_af, peakK_sm_required_pct,
+  peakK_sm_actual_pct, peakK_sm_status``.
+- ``onset``, if ``rotordtf.analysis.campbell`` is installed: the onset of
+  instability over ``speeds`` (``stability.onset``), columns
+  ``onset_status, onset_rad_s, onset_rpm, onset_whirl``.
+
+A collector is a plain dict (``{"name": "critical", "count": 4, ...}``) so a
+study can be sent to worker processes and Dask workers as data.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+
+import numpy as np
+
+from .params import SweepError
+
+__all__ = ["parse_collect", "columns", "collect", "plot_families", "available"]
+
+RPM = 60 / (2 * np.pi)
+DEFAULT_CRITICAL = 4
+DEFAULT_PEAKS = 4
+
+
+def available(name: str) -> bool:
+    """Whether the optional analysis behind ``peaks``/``onset`` is installed."""
+    module = {"peaks": "rotordtf.analysis.harmonic", "onset": "rotordtf.analysis.stability"}.get(name)
+    if module is None:
+        return True
+    try:
+        return importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:
+        return False
+
+
+def parse_collect(items: list[str], options: dict) -> list[dict]:
+    """``--collect`` words (each may be a comma-separated list) → collector dicts.
+
+    ``options``: max_speed, sync_rotor (critical); speed, max_freq (eigen);
+    speeds, at (peaks, onset).  Raises SweepError on unknown or malformed words.
+    """
+    words = [w.strip() for item in items for w in item.split(",") if w.strip()]
+    if not words:
+        raise SweepError("--collect: expected what to gather at each point: critical[:N], eigen:N, "
+                         "peaks[:N] or onset")
+    out, seen = [], set()
+    for word in words:
+        m = re.fullmatch(r"([a-z]+)(?::(\d+))?", word.lower())
+        if not m:
+            raise SweepError(f"--collect {word!r}: expected critical[:N], eigen:N, peaks[:N] or onset")
+        name, n = m.group(1), m.group(2)
+        if name in seen:
+            raise SweepError(f"--collect {word!r}: {name} given twice")
+        seen.add(name)
+        if n is not None and int(n) < 1:
+            raise SweepError(f"--collect {word!r}: expected N >= 1")
+        if name == "critical":
+            out.append({"name": "critical", "count": int(n) if n else DEFAULT_CRITICAL,
+                        "max_speed": options.get("max_speed"), "sync_rotor": options.get("sync_rotor")})
+        elif name == "eigen":
+            if n is None:
+                raise SweepError("--collect eigen: expected eigen:N (the N lowest eigenvalues), e.g. eigen:6")
+            out.append({"name": "eigen", "modes": int(n), "speed": options.get("speed") or 0.0,
+                        "max_freq": options.get("max_freq")})
+        elif name in ("peaks", "onset"):
+            if not available(name):
+                raise SweepError(f"--collect {name}: not available in this installation "
+                                 "(rotordtf.analysis.harmonic / stability missing)")
+            if options.get("speeds") is None:
+                raise SweepError(f"--collect {name}: expected --speeds START:STOP:N (the speed grid "
+                                 f"of the {'unbalance response' if name == 'peaks' else 'Campbell sweep'})")
+            if name == "onset" and n is not None:
+                raise SweepError("--collect onset: takes no :N")
+            spec = {"name": name, "speeds": [float(v) for v in options["speeds"]]}
+            if name == "peaks":
+                spec.update(count=int(n) if n else DEFAULT_PEAKS, at=options.get("at"))
+            else:
+                spec.update(max_freq=options.get("max_freq"))
+            out.append(spec)
+        else:
+            raise SweepError(f"--collect {word!r}: unknown; expected critical[:N], eigen:N, peaks[:N] "
+                             "or onset")
+    return out
+
+
+def columns(spec: dict) -> list[str]:
+    """The CSV result columns of one collector, in order."""
+    name = spec["name"]
+    if name == "critical":
+        return ["n_critical"] + [c for k in range(1, spec["count"] + 1)
+                                 for c in (f"crit{k}_rad_s", f"crit{k}_rpm", f"crit{k}_whirl")]
+    if name == "eigen":
+        return [c for k in range(1, spec["modes"] + 1)
+                for c in (f"eig{k}_freq_hz", f"eig{k}_damping_ratio", f"eig{k}_whirl")]
+    if name == "peaks":
+        return ["n_peaks"] + [f"peak{k}_{c}" for k in range(1, spec["count"] + 1)
+                              for c in ("rad_s", "rpm", "amplitude_m", "location", "af",
+                                        "sm_required_pct", "sm_actual_pct", "sm_status")]
+    if name == "onset":
+        return ["onset_status", "onset_rad_s", "onset_rpm", "onset_whirl"]
+    raise KeyError(name)
+
+
+def plot_families(spec: dict) -> list[tuple[str, list[str]]]:
+    """(axis label, numeric columns) groups to plot for one collector."""
+    name = spec["name"]
+    if name == "critical":
+        return [("critical speed (rad/s)", [f"crit{k}_rad_s" for k in range(1, spec["count"] + 1)])]
+    if name == "eigen":
+        return [("natural frequency (Hz)", [f"eig{k}_freq_hz" for k in range(1, spec["modes"] + 1)]),
+                ("damping ratio", [f"eig{k}_damping_ratio" for k in range(1, spec["modes"] + 1)])]
+    if name == "peaks":
+        return [("peak speed (rad/s)", [f"peak{k}_rad_s" for k in range(1, spec["count"] + 1)]),
+                ("amplification factor", [f"peak{k}_af" for k in range(1, spec["count"] + 1)])]
+    if name == "onset":
+        return [("onset of instability (rad/s)", ["onset_rad_s"])]
+    return []
+
+
+# -- evaluation (runs in the worker) -----------------------------------------
+
+def _critical(model, spec: dict) -> dict:
+    from ..analysis.critical import critical_speeds
+
+    res = critical_speeds(model, max_speed=spec["max_speed"], sync_rotor=spec["sync_rotor"],
+                          count=spec["count"] if spec["max_speed"] is None else None)
+    row = {"n_critical": len(res.speeds)}
+    for k in range(spec["count"]):
+        have = k < len(res.speeds)
+        row[f"crit{k + 1}_rad_s"] = float(res.speeds[k]) if have else None
+        row[f"crit{k + 1}_rpm"] = float(res.speeds[k]) * RPM if have else None
+        row[f"crit{k + 1}_whirl"] = res.whirl[k] if have else None
+    return row
+
+
+def _eigen(model, spec: dict) -> dict:
+    from ..analysis.eigen import eigen
+
+    res = eigen(model, spec["speed"], max_freq=spec["max_freq"], modes=spec["modes"])
+    row = {}
+    freq, zeta = res.freq_hz, res.damping_ratio
+    for k in range(spec["modes"]):
+        have = k < len(res.eigenvalues)
+        row[f"eig{k + 1}_freq_hz"] = float(freq[k]) if have else None
+        row[f"eig{k + 1}_damping_ratio"] = float(zeta[k]) if have else None
+        row[f"eig{k + 1}_whirl"] = res.whirl[k] if have else None
+    return row
+
+
+def _peaks(model, spec: dict) -> dict:
+    from ..analysis import harmonic
+    from ..analysis.locations import parse_locations
+
+    locations = parse_locations(model, spec["at"])
+    res = harmonic.unbalance(model, np.asarray(spec["speeds"]), locations, moment_speeds=[])
+    peaks = sorted(res.peaks, key=lambda p: -p.amplitude)[:spec["count"]]
+    peaks.sort(key=lambda p: (p.speed, p.location))
+    row = {"n_peaks": len(res.peaks)}
+    for k in range(spec["count"]):
+        p = peaks[k] if k < len(peaks) else None
+        m = p.margin if p is not None else None
+        row.update({
+            f"peak{k + 1}_rad_s": p.speed if p else None,
+            f"peak{k + 1}_rpm": p.speed * RPM if p else None,
+            f"peak{k + 1}_amplitude_m": p.amplitude if p else None,
+            f"peak{k + 1}_location": p.location if p else None,
+            f"peak{k + 1}_af": p.af if p else None,
+            f"peak{k + 1}_sm_required_pct": m.required_pct if m else None,
+            f"peak{k + 1}_sm_actual_pct": m.actual_pct if m else None,
+            f"peak{k + 1}_sm_status": m.status if m else None,
+        })
+    return row
+
+
+def _onset(model, spec: dict) -> dict:
+    from ..analysis.campbell import campbell
+
+    res = campbell(model, np.asarray(spec["speeds"]), max_freq=spec["max_freq"])
+    on = res.onset
+    speed = on.get("speed_rad_s") if on.get("status") != "stable" else None
+    return {"onset_status": on.get("status"), "onset_rad_s": speed,
+            "onset_rpm": speed * RPM if speed is not None else None,
+            "onset_whirl": on.get("whirl")}
+
+
+_RUN = {"critical": _critical, "eigen": _eigen, "peaks": _peaks, "onset": _onset}
+
+
+def collect(model, specs: list[dict]) -> dict:
+    """Every collector's columns for one model (raises on an analysis failure)."""
+    row = {}
+    for spec in specs:
+        row.update(_RUN[spec["name"]](model, spec))
+    return row
