@@ -128,15 +128,14 @@ BAD_VALUES = st.sampled_from([None, True, -1, 0, -0.5, "3 kg", "1 m", "10000 rpm
                 min_size=1, max_size=3))
 def test_corrupted_files_exit_2_with_located_messages(tmp_path_factory, edits):
     data = yaml.safe_load(BASE)
-    for path, value in edits:
-        target = data
-        for key in path[:-1]:
-            target = target[key] if isinstance(target, (dict, list)) else None
-            if target is None:
-                break
-        if isinstance(target, dict) or (isinstance(target, list) and isinstance(path[-1], int)
-                                        and path[-1] < len(target)):
+    for path, value in edits:  # an edit whose path an earlier edit removed is skipped
+        try:
+            target = data
+            for key in path[:-1]:
+                target = target[key]
             target[path[-1]] = value
+        except (KeyError, IndexError, TypeError):
+            continue
     text = yaml.safe_dump(data, sort_keys=False)
     try:
         loads_model(text, "x.yaml")
