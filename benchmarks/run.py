@@ -1,0 +1,602 @@
+"""rotordtf vs ROSS (FEM): accuracy and wall time on the same questions (issue 9).
+
+    /work/venv/bin/python benchmarks/run.py            # full run, rewrites benchmarks/README.md
+    /work/venv/bin/python benchmarks/run.py --quick    # fewer meshes/repeats, for trying it out
+
+For every catalogue model both tools can express (shaft-disk, dual rotor,
+two-disk on bearings if present) it asks, in one process: the first 8
+eigenvalues at one speed, a 101-speed Campbell diagram (8 modes), a 1000-speed
+unbalance response, and the undamped critical speeds; ROSS on N = 1, 2, 4, 8,
+16 elements per segment, rotordtf at its defaults.  Then it profiles
+rotordtf, measures the peak memory of a 10,000-point sweep in a subprocess,
+and writes ``benchmarks/README.md`` and ``benchmarks/accuracy_vs_time.png``.
+BLAS is limited to one thread for both codes (threadpoolctl).
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import json
+import os
+import platform
+import pstats
+import re
+import statistics
+import subprocess
+import sys
+import time
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+from threadpoolctl import threadpool_limits  # noqa: E402
+
+threadpool_limits(1)
+
+import rotordtf  # noqa: E402
+import rotordtf_side as D  # noqa: E402
+from rotordtf.model import load_model  # noqa: E402
+
+QUESTIONS = ("eigen", "campbell", "unbalance", "critical")
+QTITLE = {
+    "eigen": "first 8 eigenvalues at one speed",
+    "campbell": "Campbell diagram, 101 speeds x 8 modes",
+    "unbalance": "unbalance response, 1000 speeds",
+    "critical": "undamped critical speeds",
+}
+
+
+@dataclass
+class Case:
+    name: str
+    path: Path
+    speed: float  # eigenvalues at this speed (rad/s)
+    campbell: tuple  # (lo, hi) rad/s, 101 speeds
+    unbalance: tuple  # (lo, hi) rad/s, 1000 speeds
+    ub_node: str
+    me: float
+    probe: str
+    crit_max: float
+    notes: list = field(default_factory=list)
+
+
+CASES = [
+    Case("shaft_disk", ROOT / "models/paper/shaft_disk.yaml", 300.0, (0.0, 600.0), (10.0, 600.0),
+         "n1", 1e-4, "n1", 600.0),
+    Case("dual_rotor", ROOT / "models/paper/dual_rotor.yaml", 1000.0, (0.0, 1500.0), (50.0, 2000.0),
+         "z7", 1.0, "z7", 1500.0),
+    Case("two_disk_bearings", ROOT / "models/catalogue/two_disk_bearings.yaml", 500.0, (0.0, 1000.0),
+         (10.0, 1000.0), "n1", 1e-4, "n1", 1000.0),
+]
+
+
+# ------------------------------------------------------------------ timing
+def timed(fn, repeats: int, budget: float, warm: bool = True):
+    """(result, median seconds, runs).  ``warm``: one untimed call first."""
+    if warm:
+        fn()
+    times, out = [], None
+    while len(times) < repeats and (not times or sum(times) < budget):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return out, statistics.median(times), len(times)
+
+
+def am(X, Y):
+    """Major semi-axis of the orbit (= Am)."""
+    return np.abs((X + 1j * Y) / 2) + np.abs((X - 1j * Y) / 2)
+
+
+def rel_err(v, ref) -> float:
+    v, ref = np.asarray(v), np.asarray(ref)
+    if v.shape != ref.shape or not np.all(np.isfinite(v)):
+        return float("nan")
+    return float(np.max(np.abs(v - ref) / np.abs(ref)))
+
+
+def sweep_err(X, Y, ref) -> float:
+    """max |Am - Am_ref| / max Am_ref over the sweep."""
+    a, b = am(X, Y), am(*ref)
+    return float(np.max(np.abs(a - b)) / np.max(b))
+
+
+# ------------------------------------------------------------------ runner
+def run_case(case: Case, R, meshes, repeats, budget, ross_budget, log):
+    model = load_model(case.path)
+    camp_speeds = np.linspace(*case.campbell, 101)
+    ub_speeds = np.linspace(*case.unbalance, 1000)
+    sub = camp_speeds[::10]  # Campbell errors are measured at every 10th speed
+    rows = []
+    res = {"case": case.name, "rows": rows, "notes": list(case.notes)}
+
+    # ---------------- reference (untimed): Richardson-extrapolated FEM, exact constraints
+    log(f"[{case.name}] reference FEM (2..32 el/seg)")
+    ref_meshes = (2, 4, 8, 16, 32)
+    fem = {n: R.build(model, n) for n in ref_meshes}
+    name = "FEM-R: Richardson h^4 on ROSS matrices, exact constraints, best of 2..32 el/seg"
+    ref = {
+        "eigen": R.richardson({n: R.reference_eigen(fem[n], case.speed) for n in ref_meshes}, name),
+        "campbell": R.richardson({n: np.array([R.reference_eigen(fem[n], w).imag for w in sub])
+                                  for n in ref_meshes}, name),
+        "critical": R.richardson({n: R.reference_critical(fem[n], case.crit_max) for n in ref_meshes},
+                                 name.replace("ROSS matrices", "ROSS matrices (Hermitian pencil)")),
+    }
+    ubr = {n: np.array(R.reference_unbalance(fem[n], ub_speeds, case.ub_node, case.me, case.probe))
+           for n in ref_meshes}
+    ref["unbalance"] = R.richardson(ubr, name + " (complex X, Y)")
+    res["reference"] = {q: dict(name=ref[q].name,
+                                rel_error_estimate=float(np.max(_ref_rel(q, ref[q]))))
+                        for q in QUESTIONS}
+
+    def add(code, n, q, t, runs, err, note=""):
+        rows.append(dict(code=code, n=n, question=q, time=t, runs=runs, err=err, note=note))
+        log(f"  {code:<22} n={n!s:<3} {q:<10} {t:9.4f} s  err {err:.2e} {note}")
+
+    # ---------------- rotordtf, defaults
+    log(f"[{case.name}] rotordtf")
+    lam, t, k = timed(lambda: D.q_eigen(model, case.speed), repeats, budget)
+    add("rotordtf", "-", "eigen", t, k, rel_err(lam, ref["eigen"].value))
+    cs, t, k = timed(lambda: D.q_critical(model, case.crit_max), repeats, budget)
+    add("rotordtf", "-", "critical", t, k, rel_err(cs, ref["critical"].value))
+    if D.HAVE_HARMONIC:
+        xy, t, k = timed(lambda: D.q_unbalance_harmonic(model, ub_speeds, case.ub_node, case.me,
+                                                        case.probe), repeats, budget)
+        add("rotordtf", "-", "unbalance", t, k, sweep_err(*xy, ref["unbalance"].value),
+            "analysis.harmonic.unbalance(refine=False)")
+    xy, t, k = timed(lambda: D.q_unbalance_direct(model, ub_speeds, case.ub_node, case.me, case.probe),
+                     repeats, budget)
+    add("rotordtf engine" if D.HAVE_HARMONIC else "rotordtf", "-", "unbalance", t, k,
+        sweep_err(*xy, ref["unbalance"].value), "System.band + banded LU per speed")
+    # Campbell: eigen per speed; one timed run (it is slow), warm from the eigen row
+    fr, t, k = timed(lambda: D.q_campbell(model, camp_speeds), 1, 0.0, warm=False)
+    add("rotordtf", "-", "campbell", t, k, rel_err(fr[::10], ref["campbell"].value),
+        "analysis.campbell.track (F from 2 eigen calls)" if D.HAVE_CAMPBELL
+        else "eigen() per speed (no analysis.campbell)")
+
+    # ---------------- ROSS native, N el/seg
+    for n in meshes:
+        log(f"[{case.name}] ROSS n={n}")
+        rmod = R.build(model, n)
+
+        def fresh(fn):
+            def g():
+                R.clear_caches(rmod)
+                return fn()
+            return g
+
+        modal, t, k = timed(fresh(lambda: R.native_eigen(rmod, case.speed)), repeats, budget)
+        add("ROSS", n, "eigen", t, k, rel_err(R.lateral_eigen(rmod, modal), ref["eigen"].value),
+            "run_modal")
+        cs, t, k = timed(fresh(lambda: R.pencil_critical(rmod, case.crit_max)), repeats, budget)
+        add("ROSS", n, "critical", t, k, rel_err(cs, ref["critical"].value),
+            "ROSS matrices + Hermitian pencil")
+        # unbalance: estimate the cost on 20 speeds, then the full 1000 or a scaled subset
+        R.clear_caches(rmod)
+        t0 = time.perf_counter()
+        R.native_unbalance(rmod, ub_speeds[:20], case.ub_node, case.me, case.probe)
+        est = (time.perf_counter() - t0) * 50
+        if est <= ross_budget:
+            xy, t, k = timed(fresh(lambda: R.native_unbalance(rmod, ub_speeds, case.ub_node, case.me,
+                                                              case.probe)),
+                             repeats if est < budget else 1, budget, warm=False)
+            add("ROSS", n, "unbalance", t, k, sweep_err(*xy, ref["unbalance"].value),
+                "run_unbalance_response")
+        else:
+            step = int(np.ceil(est / ross_budget))
+            part = ub_speeds[::step]
+            xy, t, k = timed(fresh(lambda: R.native_unbalance(rmod, part, case.ub_node, case.me,
+                                                              case.probe)), 1, 0.0, warm=False)
+            refp = ref["unbalance"].value[:, ::step]
+            add("ROSS", n, "unbalance", t * len(ub_speeds) / len(part), k, sweep_err(*xy, refp),
+                f"run_unbalance_response; ~: timed on {len(part)} of 1000 speeds, x{len(ub_speeds)/len(part):.1f}")
+        # Campbell
+        R.clear_caches(rmod)
+        t0 = time.perf_counter()
+        R.native_campbell(rmod, camp_speeds[:5])
+        est = (time.perf_counter() - t0) * 101 / 5
+        R.clear_caches(rmod)
+        if est <= ross_budget:
+            camp, t, k = timed(fresh(lambda: R.native_campbell(rmod, camp_speeds)),
+                               repeats if est < budget else 1, budget, warm=False)
+            fr = R.lateral_campbell(rmod, camp)
+            add("ROSS", n, "campbell", t, k, rel_err(fr[::10], ref["campbell"].value), "run_campbell")
+        else:
+            part = sub  # every 10th speed, where the errors are measured anyway
+            camp, t, k = timed(fresh(lambda: R.native_campbell(rmod, part)), 1, 0.0, warm=False)
+            fr = R.lateral_campbell(rmod, camp)
+            add("ROSS", n, "campbell", t * 101 / len(part), k, rel_err(fr, ref["campbell"].value),
+                f"run_campbell; ~: timed on {len(part)} of 101 speeds, x{101 / len(part):.1f}")
+    return res
+
+
+def _ref_rel(q, ref):
+    v = np.asarray(ref.value)
+    return np.abs(ref.error) / np.maximum(np.abs(v), 1e-300) if q != "unbalance" else \
+        np.max(np.abs(am(*(v + ref.error)) - am(*v))) / np.max(am(*v))
+
+
+def warm_ross(R, log):
+    """import ross (outside every timed region) and JIT/warm ROSS's code paths once."""
+    t = time.perf_counter()
+    R.rm.import_ross()
+    t_imp = time.perf_counter() - t
+    model = load_model(CASES[0].path)
+    r = R.build(model, 1)
+    t = time.perf_counter()
+    R.native_eigen(r, 100.0)
+    R.native_campbell(r, np.linspace(0, 100, 3))
+    R.native_unbalance(r, np.linspace(10, 100, 3), "n1", 1e-4, "n1")
+    t_jit = time.perf_counter() - t
+    log(f"import ross {t_imp:.1f} s, first ROSS runs (numba JIT) {t_jit:.1f} s")
+    return t_imp, t_jit
+
+
+# ---------------------------------------------------------------- profile
+def profile_rotordtf(log):
+    """cProfile of rotordtf on the dual rotor: top functions by own time, per question."""
+    model = load_model(CASES[1].path)
+    c = CASES[1]
+    jobs = {
+        "eigen (8 modes at 1000 rad/s)": lambda: D.q_eigen(model, c.speed),
+        "critical speeds (<= 1500 rad/s)": lambda: D.q_critical(model, c.crit_max),
+        "Campbell, 5 of the 101 speeds": lambda: D.q_campbell(model, np.linspace(*c.campbell, 101)[::25]),
+        "unbalance, 1000 speeds (direct)": lambda: D.q_unbalance_direct(
+            model, np.linspace(*c.unbalance, 1000), c.ub_node, c.me, c.probe),
+    }
+    out = {}
+    for name, fn in jobs.items():
+        fn()
+        pr = cProfile.Profile()
+        t = time.perf_counter()
+        pr.enable()
+        fn()
+        pr.disable()
+        total = time.perf_counter() - t
+        st = pstats.Stats(pr)
+        st.calc_callees()
+        entries = []
+        for (file, line, func), (cc, nc, tt, ct, callers) in st.stats.items():
+            entries.append((tt, ct, nc, f"{_short(file)}:{line}({func})"))
+        entries.sort(reverse=True)
+        cum = sorted(entries, key=lambda e: -e[1])
+        out[name] = dict(total=total, own=entries[:10],
+                         cum=[e for e in cum if "rotordtf" in e[3] or "nep" in e[3]][:10])
+        log(f"profiled {name}: {total:.2f} s")
+    return out
+
+
+def _short(file: str) -> str:
+    for key in ("rotordtf/", "site-packages/"):
+        if key in file:
+            return file.split(key, 1)[1] if key != "rotordtf/" else "rotordtf/" + file.split(key, 1)[1]
+    return file if file.startswith("~") else Path(file).name
+
+
+# ----------------------------------------------------------------- memory
+def memory(log):
+    script = HERE / "memory_sweep.py"
+    res = {}
+    for mode in ("baseline", "sweep"):
+        cmd = [sys.executable, str(script), mode]
+        timev = Path("/usr/bin/time")
+        if timev.exists():
+            p = subprocess.run([str(timev), "-v", *cmd], capture_output=True, text=True, cwd=ROOT)
+            m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr)
+            rss = int(m.group(1)) / 1024 if m else float("nan")
+            how = "/usr/bin/time -v"
+        else:  # pragma: no cover
+            p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+            rss, how = float("nan"), "resource.getrusage"
+        info = json.loads(p.stdout.strip().splitlines()[-1]) if p.returncode == 0 else {"error": p.stderr[-500:]}
+        if not np.isfinite(rss):
+            rss = info.get("ru_maxrss_mb", float("nan"))
+        res[mode] = dict(rss_mb=rss, how=how, **info)
+        log(f"memory {mode}: {rss:.1f} MB ({info})")
+    return res
+
+
+# ----------------------------------------------------------------- report
+def fmt_t(t):
+    return f"{t * 1e3:.1f} ms" if t < 1 else f"{t:.2f} s"
+
+
+def fmt_e(e):
+    return "—" if not np.isfinite(e) else f"{e:.1e}"
+
+
+def ratio_text(rows, q, rd_row):
+    """t_ROSS / t_rotordtf at the coarsest ROSS mesh with error <= rotordtf's."""
+    ross = sorted([r for r in rows if r["code"] == "ROSS" and r["question"] == q], key=lambda r: r["n"])
+    ok = [r for r in ross if np.isfinite(r["err"]) and r["err"] <= rd_row["err"]]
+    if ok:
+        r = ok[0]
+        return f"{r['time'] / rd_row['time']:.3g} (ROSS n={r['n']})"
+    if not ross:
+        return "—"
+    r = ross[-1]
+    return f"> {r['time'] / rd_row['time']:.3g} (ROSS n={r['n']} still {r['err'] / rd_row['err']:.2g}x less accurate)"
+
+
+def write_report(results, header, profile, mem, out_md: Path, out_png: Path, elapsed):
+    L = []
+    L.append("# rotordtf vs ROSS: accuracy per second\n")
+    L.append("Regenerated by `/work/venv/bin/python benchmarks/run.py` (issue 9); do not edit by hand.\n")
+    L.append("## Machine and versions\n")
+    for k, v in header.items():
+        L.append(f"- {k}: {v}")
+    L.append(f"- benchmark wall time: {elapsed / 60:.1f} min")
+    L.append("")
+    L.append("## How it is measured\n")
+    L.append(
+        "- Same process, same machine, BLAS limited to 1 thread for both codes (threadpoolctl). "
+        "`import ross` and ROSS's first-call numba JIT happen before anything is timed; every "
+        "code path is run once untimed (warm) before it is timed. Wall time = median of up to "
+        f"{header['repeats']} runs within a {header['budget']} s budget per row (one run for the "
+        "slow rows; `runs` column). ROSS caches `run_modal` and `_run_freq_response` per rotor: the "
+        "caches are cleared before every timed run.")
+    L.append(
+        "- ROSS: N elements per segment (Rayleigh beams: `shear_effects=False`, rotary inertia and "
+        "gyroscopic on), mapping of `tests/ross_models.py` (docs/ross-notes.md). Pinned supports are "
+        "1e14 N/m bearings in ROSS's native runs (ROSS has no constraints). ROSS's 6-dof model also "
+        "has axial and torsional modes: ROSS is asked for 8 + 6 modes and the lateral ones are kept "
+        "(untimed filtering). rotordtf: public API at defaults (`eigen(model, speed, modes=8)`, "
+        "`critical_speeds(model, max_speed)`).")
+    L.append(
+        "- **Dual rotor, speed ratio 1.5:** ROSS's `CoAxialRotor` spins both shafts at one speed. "
+        "We impose the outer rotor's speed by scaling the gyroscopic matrix of its elements: "
+        "`rotor.G` is replaced by `G_inner + 1.5 G_outer` (`dual_rotor_matrices` splits ROSS's G by "
+        "element and checks the sum), so ROSS's own `run_modal`, `run_campbell` and "
+        "`run_unbalance_response` solve the true 1.5-ratio dual rotor. The unbalance (1 kg m at z7, "
+        "inner rotor) turns at the inner speed, which is ROSS's excitation frequency.")
+    L.append(
+        "- Critical speeds: ROSS's `run_critical_speed` gives damped, index-tracked 1x crossings at "
+        "a loose default tolerance (docs/ross-notes.md §3); the ROSS row is therefore the exact "
+        "undamped critical speeds of ROSS's FEM matrices from the Hermitian pencil "
+        "`(M − jG) q = Ω⁻² K q` (`eigh`), i.e. FEM at its best, not a ROSS API call.")
+    L.append(
+        "- Errors: eigenvalues and critical speeds max_k |v_k − ref_k| / |ref_k|; Campbell the same "
+        "over 8 modes x every 10th of the 101 speeds; unbalance max|Am − Am_ref| / max Am_ref over "
+        "the 1000 speeds at the probe. **Reference (`FEM-R`)**: no analytic solution exists for "
+        "these models, so the reference is Richardson (h⁴) extrapolated FEM on ROSS's matrices with "
+        "exact constraints, solved tightly (Hermitian pencils; damped modes by ARPACK + two-sided "
+        "Rayleigh-quotient polishing; sparse LU for the response) on 2…32 el/seg, taking per "
+        "value the mesh pair with the smallest estimated error `|R(n) − R(n/2)|`. That estimate is "
+        "listed per model: rotordtf's error can only be checked down to it.")
+    L.append(
+        "- `~` times: ROSS rows that would take longer than the budget were timed on an evenly "
+        "spaced subset of the speeds and scaled linearly (both ROSS loops are exactly one "
+        "independent solve per speed); their error is over that subset.")
+    L.append("")
+    L.append("## Results\n")
+    for res in results:
+        rows = res["rows"]
+        L.append(f"### {res['case']}\n")
+        for q in QUESTIONS:
+            L.append(f"- reference for {q}: {res['reference'][q]['name']}; its estimated error "
+                     f"{res['reference'][q]['rel_error_estimate']:.1e} (relative)")
+        L.append("")
+        L.append("| question | code | el/seg | wall time | runs | rel. error | t_ROSS/t_rotordtf at equal or better accuracy | note |")
+        L.append("|---|---|---|---|---|---|---|---|")
+        for q in QUESTIONS:
+            qrows = [r for r in rows if r["question"] == q]
+            rd = [r for r in qrows if r["code"].startswith("rotordtf")]
+            for r in qrows:
+                ratio = ratio_text(rows, q, r) if r["code"].startswith("rotordtf") else ""
+                t = ("~" if "~" in r["note"] else "") + fmt_t(r["time"])
+                L.append(f"| {q} | {r['code']} | {r['n']} | {t} | {r['runs']} | {fmt_e(r['err'])} | "
+                         f"{ratio} | {r['note']} |")
+        L.append("")
+    L.append("## Targets (issue 9), from this run\n")
+    L.extend(targets(results))
+    L.append("")
+    L.append("![accuracy vs time](accuracy_vs_time.png)\n")
+    L.append("## Where rotordtf's time goes (before)\n")
+    L.append("cProfile on the dual rotor (single thread), top functions by own time; "
+             "`cum` = time including callees.\n")
+    for name, p in profile.items():
+        L.append(f"**{name}** — {p['total']:.2f} s under the profiler\n")
+        L.append("| own time | cum | calls | function |")
+        L.append("|---|---|---|---|")
+        for tt, ct, nc, fn in p["own"]:
+            L.append(f"| {tt:.3f} s | {ct:.3f} s | {nc} | `{fn}` |")
+        L.append("")
+    L.append(profile_notes())
+    L.append("## Memory: 10,000-point frequency sweep of the dual rotor\n")
+    sw, base = mem.get("sweep", {}), mem.get("baseline", {})
+    L.append(f"- peak RSS of the sweep process: **{sw.get('rss_mb', float('nan')):.1f} MB** "
+             f"(target < 200 MB; measured with {sw.get('how')}); the same interpreter with only the "
+             f"imports: {base.get('rss_mb', float('nan')):.1f} MB.")
+    if "points" in sw:
+        L.append(f"- {sw['points']} frequencies {sw['range']} rad/s at Ω = {sw['speed']} rad/s, "
+                 f"unit forward force at {sw['node']}, response at {', '.join(sw['probes'])}; "
+                 f"{sw['seconds']:.2f} s; path: {sw['path']}.")
+    L.append("")
+    out_md.write_text("\n".join(L) + "\n")
+    plot(results, out_png)
+
+
+def targets(results):
+    out = []
+    by = {r["case"]: r for r in results}
+    dual = by.get("dual_rotor")
+
+    def row(res, code, n, q):
+        for r in res["rows"]:
+            if r["question"] == q and r["n"] == n and r["code"] == code:
+                return r
+        return None
+
+    if dual:
+        rd = row(dual, "rotordtf", "-", "unbalance")
+        ross4 = row(dual, "ROSS", 4, "unbalance")
+        if rd and ross4:
+            x = ross4["time"] / rd["time"]
+            out.append(f"- 1000-speed unbalance sweep, dual rotor, vs ROSS `run_unbalance_response` at "
+                       f"4 el/seg: **{x:.1f}x** faster (target ≥ 50x: {'met' if x >= 50 else 'MISSED'}); "
+                       f"rotordtf {fmt_t(rd['time'])}, ROSS {fmt_t(ross4['time'])}.")
+            eng = row(dual, "rotordtf engine", "-", "unbalance")
+            if eng:
+                out.append(f"  Engine fast path (direct band/LU loop): {ross4['time'] / eng['time']:.1f}x "
+                           f"({fmt_t(eng['time'])}).")
+        rd = row(dual, "rotordtf", "-", "campbell")
+        ross4 = row(dual, "ROSS", 4, "campbell")
+        if rd and ross4:
+            x = ross4["time"] / rd["time"]
+            out.append(f"- 101-speed Campbell (8 modes), dual rotor, vs ROSS `run_campbell` at 4 el/seg: "
+                       f"**{x:.3g}x** (target ≥ 10x faster: {'met' if x >= 10 else 'MISSED'}, by a factor "
+                       f"{10 / x:.3g}); rotordtf {fmt_t(rd['time'])}, ROSS {fmt_t(ross4['time'])}.")
+    for res in results:
+        rd = row(res, "rotordtf", "-", "eigen")
+        r4 = row(res, "ROSS", 4, "eigen")
+        if rd and r4:
+            x = rd["time"] / r4["time"]
+            acc = r4["err"] / rd["err"] if rd["err"] > 0 else float("inf")
+            out.append(f"- first 8 eigenvalues, {res['case']}: rotordtf {fmt_t(rd['time'])} = {x:.3g}x "
+                       f"ROSS warm `run_modal` at 4 el/seg ({fmt_t(r4['time'])}; target ≤ 2x: "
+                       f"{'met' if x <= 2 else 'MISSED'}); error {fmt_e(rd['err'])} vs {fmt_e(r4['err'])}, "
+                       f"{acc:.3g}x smaller (target ≥ 1000x: {'met' if acc >= 1000 else 'MISSED'}).")
+    bad = []
+    for res in results:
+        for r in res["rows"]:
+            if r["code"].startswith("rotordtf"):
+                floor = res["reference"][r["question"]]["rel_error_estimate"]
+                if r["err"] >= 1e-8 and floor < 1e-9:
+                    bad.append(f"{res['case']}/{r['question']} ({fmt_e(r['err'])})")
+                elif r["err"] >= 1e-8:
+                    bad.append(f"{res['case']}/{r['question']} ({fmt_e(r['err'])}, but the reference is "
+                               f"only good to {floor:.1e})")
+    out.append("- rotordtf relative error < 1e-8 wherever the reference allows: "
+               + ("met in every row." if not bad else "not shown for " + "; ".join(bad) + "."))
+    return out
+
+
+def plot(results, out_png):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
+    colors = {"shaft_disk": "C0", "dual_rotor": "C1", "two_disk_bearings": "C2"}
+    for ax, q in zip(axes.ravel(), QUESTIONS):
+        for res in results:
+            c = colors.get(res["case"], "k")
+            ross = sorted([r for r in res["rows"] if r["code"] == "ROSS" and r["question"] == q],
+                          key=lambda r: r["n"])
+            ross = [r for r in ross if np.isfinite(r["err"]) and r["err"] > 0]
+            if ross:
+                ax.loglog([r["time"] for r in ross], [r["err"] for r in ross], "o-", color=c,
+                          label=f"ROSS {res['case']} (N=1..16)")
+                for r in ross:
+                    ax.annotate(str(r["n"]), (r["time"], r["err"]), fontsize=7, color=c,
+                                xytext=(3, 3), textcoords="offset points")
+            for r in res["rows"]:
+                if r["code"] == "rotordtf" and r["question"] == q and r["err"] > 0:
+                    ax.loglog([r["time"]], [r["err"]], "*", ms=14, color=c, mec="k",
+                              label=f"rotordtf {res['case']}")
+            fl = res["reference"][q]["rel_error_estimate"]
+            ax.axhline(fl, color=c, ls=":", lw=0.8)
+        ax.set_title(QTITLE[q], fontsize=10)
+        ax.set_xlabel("wall time (s)")
+        ax.set_ylabel("relative error vs FEM-R")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle("rotordtf (stars) vs ROSS FEM (N el/seg); dotted: reference's own error estimate",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+
+
+def profile_notes() -> str:
+    """Hand-written analysis of the profile (benchmarks/profile_notes.md), read at write time."""
+    p = HERE / "profile_notes.md"
+    return p.read_text() if p.exists() else ""
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="meshes 1, 4; 2 repeats; no profile/memory")
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--budget", type=float, default=8.0, help="seconds of timed repeats per row")
+    ap.add_argument("--ross-budget", type=float, default=40.0,
+                    help="longest single ROSS sweep run in full; longer ones are timed on a subset")
+    ap.add_argument("--models", nargs="*", default=None, help="subset of: " + ", ".join(c.name for c in CASES))
+    ap.add_argument("--out", type=Path, default=HERE / "README.md")
+    args = ap.parse_args(argv)
+    warnings.filterwarnings("ignore")
+    t_start = time.perf_counter()
+
+    def log(msg):
+        print(f"[{time.perf_counter() - t_start:7.1f} s] {msg}", flush=True)
+
+    import ross_side as R  # imports tests/ross_models (ross itself is imported lazily)
+
+    meshes = (1, 4) if args.quick else (1, 2, 4, 8, 16)
+    repeats = 2 if args.quick else args.repeats
+    t_imp, t_jit = warm_ross(R, log)
+    import numba
+    import ross
+    import scipy
+
+    header = {
+        "machine": f"{platform.node()}, {platform.machine()}, {os.cpu_count()} logical CPUs, "
+                   f"{_cpu_name()}; load average at start {os.getloadavg()[0]:.2f}",
+        "python": platform.python_version(),
+        "rotordtf": rotordtf.__version__,
+        "ross-rotordynamics": ross.__version__,
+        "numpy / scipy / numba": f"{np.__version__} / {scipy.__version__} / {numba.__version__}",
+        "BLAS threads": "1 (threadpoolctl)",
+        "import ross (not timed)": f"{t_imp:.1f} s; first ROSS calls (numba JIT, not timed) {t_jit:.1f} s",
+        "repeats": repeats,
+        "budget": args.budget,
+        "date": time.strftime("%Y-%m-%d"),
+        "ROSS meshes (el/seg)": ", ".join(map(str, meshes)),
+    }
+    results = []
+    for case in CASES:
+        if args.models and case.name not in args.models:
+            continue
+        if not case.path.exists():
+            log(f"skip {case.name}: {case.path.relative_to(ROOT)} does not exist")
+            continue
+        results.append(run_case(case, R, meshes, repeats, args.budget, args.ross_budget, log))
+        (HERE / "results.json").write_text(json.dumps(results, indent=1, default=_json))
+    profile = {} if args.quick else profile_rotordtf(log)
+    mem = {} if args.quick else memory(log)
+    (HERE / "results.json").write_text(json.dumps(dict(results=results, profile=profile, memory=mem,
+                                                       header=header), indent=1, default=_json))
+    write_report(results, header, profile, mem, args.out, HERE / "accuracy_vs_time.png",
+                 time.perf_counter() - t_start)
+    log(f"wrote {args.out}")
+
+
+def _json(o):
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    return str(o)
+
+
+def _cpu_name():
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+if __name__ == "__main__":
+    main()
