@@ -231,8 +231,13 @@ class SchedulerError(SweepError):
     """--scheduler: dask missing or the scheduler unreachable (exit 2)."""
 
 
-def connect(address: str, timeout: str = "20s"):
+#: how long to wait for a --scheduler to answer
+CONNECT_TIMEOUT = "20s"
+
+
+def connect(address: str, timeout: str | None = None):
     """A ``dask.distributed.Client`` for ``address``, or SchedulerError."""
+    timeout = CONNECT_TIMEOUT if timeout is None else timeout
     try:
         from dask.distributed import Client
     except ImportError:
