@@ -66,3 +66,15 @@ def test_batched_expm_matches_scipy():
     ours = expm(a)
     ref = np.array([scipy.linalg.expm(m) for m in a])
     assert np.max(np.abs(ours - ref)) <= 1e-12 * np.max(np.abs(ref))
+
+
+def test_batched_logdet_matches_dense_slogdet():
+    from rotordtf.dtf.system import System
+    from rotordtf.model import load_model
+
+    system = System(load_model("models/paper/dual_rotor.yaml"), 3000.0, 1500.0)
+    s = np.array([50j, -20 + 800j, 2500j, -300 + 100j])
+    got = system.logdet(s, 1000.0)
+    sign, mag = np.linalg.slogdet(system.dense(s, 1000.0))
+    np.testing.assert_allclose(got.real, mag, rtol=1e-12)
+    np.testing.assert_allclose(np.exp(1j * got.imag), sign, atol=1e-10)

@@ -54,6 +54,21 @@ def factor(ab: np.ndarray, kl: int, ku: int) -> BandLU:
     return BandLU(lu, piv, kl, ku)
 
 
+def logdets(abs_: np.ndarray, kl: int, ku: int) -> np.ndarray:
+    """``log det`` of each matrix of a stack in band storage (nz, rows, n); see BandLU.logdet."""
+    n = abs_.shape[-1]
+    diag = np.empty((len(abs_), n), complex)
+    swaps = np.empty(len(abs_))
+    for i, ab in enumerate(abs_):
+        lu, piv, _ = lapack.zgbtrf(ab, kl, ku)
+        diag[i] = lu[kl + ku]
+        swaps[i] = np.count_nonzero(piv != np.arange(n))
+    with np.errstate(divide="ignore"):
+        mag = np.sum(np.log(np.abs(diag)), axis=1)
+    phase = np.sum(np.angle(diag), axis=1) + np.pi * swaps
+    return mag + 1j * np.angle(np.exp(1j * phase))
+
+
 def band_to_dense(ab: np.ndarray, kl: int, ku: int) -> np.ndarray:
     """Dense copy of band storage, for tests and small problems; ``ab`` (..., rows, n)."""
     n = ab.shape[-1]

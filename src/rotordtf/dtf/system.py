@@ -391,8 +391,7 @@ class System:
         out = np.empty(len(s), complex)
         for a in range(0, len(s), chunk):
             ab = self.band(s[a:a + chunk], speed[a:a + chunk])
-            for i in range(len(ab)):
-                out[a + i] = banded.factor(ab[i], self.kl, self.ku).logdet()
+            out[a:a + len(ab)] = banded.logdets(ab, self.kl, self.ku)
         return out
 
     # ------------------------------------------------------- loads, results
