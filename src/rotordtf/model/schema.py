@@ -12,6 +12,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, model_validator
 
+from .analyses import Analyses
 from .checks import check_model_data
 from .disks import Disk
 from .errors import format_path
@@ -131,6 +132,7 @@ class Model(_Base):
     operating: Operating | None = None
     unbalances: list[Unbalance] = []
     forces: list[HarmonicForce] = []
+    analyses: Analyses = Field([], description="what `rotordtf run` computes: one entry per analysis (model/analyses.py)")
 
     _source: str | None = PrivateAttr(None)
     _sha256: str | None = PrivateAttr(None)
