@@ -88,45 +88,41 @@ def _solve(call):
         fail(f"the eigenvalue search could not be completed: {exc}", code=1)
 
 
+def run_analysis(model_path: Path, kind: str, options: dict, out: Optional[Path]):
+    """One analysis through the runner's registered entry: the model file's
+    ``analyses:`` entry of that type with the given options on top (None: not
+    given), reports written, its table shown. Bad settings exit 2; an
+    analysis that cannot be completed exits 1 with its message."""
+    from .runner import REGISTRY, RunError, SettingsError, resolve_settings
+
+    model = load(model_path)
+    entry = REGISTRY[kind]
+    folder = out_dir(model_path, out)
+    try:
+        settings = resolve_settings(model, kind, options)
+        output = entry.write(model, settings, folder)
+    except SettingsError as exc:
+        fail(exc.text(cli=True))
+    except RunError as exc:
+        fail(str(exc), code=1)
+    if entry.show is not None:
+        entry.show(model, settings, output, folder, console)
+    return output
+
+
 @app.command()
 def eigen(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file (YAML)."),
-    speed: str = typer.Option("0", "--speed", "-s", help="Reference speed: rad/s or a unit string ('10000 rpm')."),
+    speed: Optional[str] = typer.Option(None, "--speed", "-s", help="Reference speed: rad/s or a unit string ('10000 rpm'). Default 0."),
     max_freq: Optional[str] = typer.Option(None, "--max-freq", help="Search up to this frequency (rad/s or '500 Hz'). Default: enough for --modes."),
     modes: Optional[int] = typer.Option(None, "--modes", "-n", min=1, help="Report the N lowest modes (default 10 without --max-freq)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
-    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the mode-shape PNG."),
+    plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write the mode-shape PNG (default: yes)."),
 ):
-    """Eigenvalues and modes at one speed: every one in the search region, none missed."""
-    from .analysis.eigen import eigen as run
-    from .report import plots, tables, writers
+    """Eigenvalues and modes at one speed: every one in the search region, none missed.
 
-    model = load(model_path)
-    w = quantity(speed, "rad/s", "--speed")
-    f = quantity(max_freq, "rad/s", "--max-freq")
-    if f is not None and f <= 0:
-        fail("--max-freq: expected a positive frequency")
-    res = _solve(lambda: run(model, w, max_freq=f, modes=modes))
-    folder = out_dir(model_path, out)
-    rows = tables.eigen_rows(res)
-    writers.write_csv(folder / "eigen.csv", tables.EIGEN_COLUMNS, rows)
-    settings = {"speed_rad_s": w, "max_freq_rad_s": res.max_freq, "modes": modes,
-                "search_region": {"imag_min_rad_s": 1e-6 * res.max_freq, "imag_max_rad_s": res.max_freq,
-                                  "real_min_rad_s": -res.max_freq, "real_max_rad_s": res.max_freq}}
-    results = {"rigid_body_modes": res.rigid_body_modes, "modes": rows}
-    writers.write_json(folder / "eigen.json", "eigen", model, settings, results, res.warnings)
-    if plot:
-        plots.mode_shapes(res, folder / "eigen.png", f"{model.name}: modes at {w:.6g} rad/s")
-    table = Table(title=f"{model.name}: eigenvalues at {w:.6g} rad/s ({w * RPM:.6g} rpm)")
-    for col in ("mode", "Re λ (rad/s)", "Im λ (rad/s)", "f (Hz)", "ζ", "log dec", "whirl"):
-        table.add_column(col, justify="right" if col != "whirl" else "left")
-    for r in rows:
-        table.add_row(str(r["mode"]), f"{r['real_rad_s']:.6g}", f"{r['imag_rad_s']:.10g}",
-                      f"{r['freq_hz']:.8g}", f"{r['damping_ratio']:.4g}", f"{r['log_dec']:.4g}", r["whirl"])
-    console.print(table)
-    if res.rigid_body_modes:
-        console.print(f"rigid-body modes at 0: {res.rigid_body_modes}")
-    console.print(f"reports: {folder}/eigen.csv, eigen.json" + (", eigen.png" if plot else ""))
+    Settings not given here come from the model file's `analyses:` entry of type eigen."""
+    run_analysis(model_path, "eigen", {"speed": speed, "max_freq": max_freq, "modes": modes, "plot": plot}, out)
 
 
 @app.command()
@@ -136,34 +132,10 @@ def critical(
     sync_rotor: Optional[str] = typer.Option(None, "--sync-rotor", help="Rotor whose speed the excitation follows (default: the first)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
 ):
-    """Undamped synchronous critical speeds, labelled forward/backward by the mode's whirl."""
-    from .analysis.critical import critical_speeds
-    from .report import tables, writers
+    """Undamped synchronous critical speeds, labelled forward/backward by the mode's whirl.
 
-    model = load(model_path)
-    w = quantity(max_speed, "rad/s", "--max-speed")
-    if w is not None and w <= 0:
-        fail("--max-speed: expected a positive speed")
-    names = [r.name for r in model.rotors]
-    if sync_rotor is not None and sync_rotor not in names:
-        fail(f"--sync-rotor: unknown rotor '{sync_rotor}' (rotors: {', '.join(names)})")
-    res = _solve(lambda: critical_speeds(model, max_speed=w, sync_rotor=sync_rotor))
-    folder = out_dir(model_path, out)
-    rows = tables.critical_rows(res)
-    writers.write_csv(folder / "critical.csv", tables.CRITICAL_COLUMNS, rows)
-    note = "undamped: bearing and seal damping ignored (stiffness, including cross-coupling, kept)"
-    settings = {"max_speed_rad_s": res.max_speed, "sync_rotor": res.sync_rotor,
-                "rotor_ratios": {r.name: r.ratio for r in model.rotors}, "damping": "ignored"}
-    writers.write_json(folder / "critical.json", "critical", model, settings,
-                       {"critical_speeds": rows, "note": note}, res.warnings)
-    table = Table(title=f"{model.name}: undamped critical speeds (sync rotor {res.sync_rotor})")
-    for col in ("#", "Ω (rad/s)", "Ω (rpm)", "whirl"):
-        table.add_column(col, justify="right" if col != "whirl" else "left")
-    for r in rows:
-        table.add_row(str(r["index"]), f"{r['speed_rad_s']:.8g}", f"{r['speed_rpm']:.8g}", r["whirl"])
-    console.print(table)
-    console.print(f"[dim]{note}; up to {res.max_speed:.6g} rad/s[/]")
-    console.print(f"reports: {folder}/critical.csv, critical.json")
+    Settings not given here come from the model file's `analyses:` entry of type critical."""
+    run_analysis(model_path, "critical", {"max_speed": max_speed, "sync_rotor": sync_rotor}, out)
 
 
 # -- command modules: each defines register(app) and adds its commands ------

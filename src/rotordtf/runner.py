@@ -1,0 +1,639 @@
+"""Analyses as registered entries, and running a model file's ``analyses:``.
+
+Each analysis is one `Entry` in `REGISTRY`: its name, its settings class
+(`rotordtf.model.analyses`, the one schema shared by the model file's
+``analyses:`` entries and the subcommand's options) and a function
+``write(model, settings, folder) -> Output`` that computes and writes the
+report files. The subcommands (`rotordtf eigen`, `critical`), `rotordtf
+run` and `rotordtf batch` all go through these functions, so a report is
+the same whichever command wrote it.
+
+    settings = resolve_settings(model, "eigen", {"speed": "3000 rpm"})  # file, then CLI
+    out = REGISTRY["eigen"].write(model, settings, Path("reports/x"))
+    record = run_model(Path("models/x.yaml"), Path("reports/x"))       # every entry
+
+Errors: `SettingsError` (bad settings for this model: exit 2), `RunError`
+(the analysis could not be completed: exit 1); an `Output` with
+``check_failed`` set means the reports were written but a check failed
+(e.g. an API 684 margin; exit 1).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import io
+import os
+import shutil
+import tempfile
+import time
+import traceback
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Optional
+
+from pydantic import ValidationError
+
+from .model.analyses import SETTINGS, AnalysisSettings, CriticalSettings, EigenSettings
+
+__all__ = ["Entry", "Output", "REGISTRY", "register", "SettingsError", "RunError", "resolve_settings",
+           "plan", "run_model", "ModelRecord", "AnalysisRecord", "DEFAULT_ANALYSES", "parse_sets"]
+
+RPM = 60 / (2 * 3.141592653589793)
+
+#: what `run` computes for a model file without an ``analyses:`` section
+DEFAULT_ANALYSES: tuple[AnalysisSettings, ...] = (CriticalSettings(type="critical"), EigenSettings(type="eigen"))
+
+
+class SettingsError(Exception):
+    """Settings that do not fit the model (exit 2). ``field`` names the setting."""
+
+    def __init__(self, message: str, field: str | None = None):
+        super().__init__(message)
+        self.field = field
+
+    def text(self, cli: bool = False) -> str:
+        if self.field is None:
+            return str(self)
+        name = f"--{self.field.replace('_', '-')}" if cli else self.field
+        return f"{name}: {self}"
+
+
+class RunError(Exception):
+    """The analysis ran but could not be completed (exit 1), e.g. a failed eigenvalue search."""
+
+
+@dataclass
+class Output:
+    """What an analysis wrote: file names (in the report folder), the main
+    table rows, the analysis result, and a failed check (reports written)."""
+
+    files: list[str]
+    rows: list[dict] = field(default_factory=list)
+    result: Any = None
+    check_failed: str | None = None
+
+
+@dataclass(frozen=True)
+class Entry:
+    name: str
+    settings: type[AnalysisSettings]
+    write: Callable[[Any, AnalysisSettings, Path], Output]
+    summary: str
+    show: Optional[Callable[[Any, AnalysisSettings, Output, Path, Any], None]] = None  # (model, s, out, folder, console)
+
+
+REGISTRY: dict[str, Entry] = {}
+
+
+def register(name: str, write, summary: str, show=None) -> Entry:
+    """Register analysis ``name`` (its settings class is ``SETTINGS[name]``)."""
+    entry = Entry(name, SETTINGS[name], write, summary, show)
+    REGISTRY[name] = entry
+    return entry
+
+
+# -- settings: the model file's entry, overridden by the command line ---------
+
+def _errors_text(exc: ValidationError) -> list[tuple[str | None, str]]:
+    out = []
+    for err in exc.errors(include_url=False):
+        loc = [str(p) for p in err["loc"]]
+        out.append((loc[0] if loc else None, err["msg"]))
+    return out
+
+
+def resolve_settings(model, kind: str, overrides: dict | None = None, case: str | None = None) -> AnalysisSettings:
+    """Settings of analysis ``kind``: the model file's entry of that type (the
+    one named ``case``, else the first), with ``overrides`` (options given on
+    the command line; None values are "not given") on top, validated by the
+    one settings class. SettingsError names the field at fault."""
+    cls = SETTINGS[kind]
+    base: dict = {}
+    for entry in getattr(model, "analyses", []) or []:
+        if entry.type == kind and (case is None or entry.case == case):
+            base = entry.model_dump(exclude_unset=True)
+            break
+    else:
+        if case is not None:
+            raise SettingsError(f"the model file has no '{kind}' entry with case '{case}'", "case")
+    data = {**base, **{k: v for k, v in (overrides or {}).items() if v is not None}, "type": kind}
+    try:
+        return cls.model_validate(data)
+    except ValidationError as exc:
+        name, msg = _errors_text(exc)[0]
+        raise SettingsError(msg, name) from None
+
+
+def parse_sets(items: list[str] | None) -> dict[str, dict[str, Any]]:
+    """``--set TYPE.FIELD=VALUE`` items as {type: {field: value}} (a list
+    field collects repeated items); SettingsError on a malformed item or an
+    unknown type or field."""
+    out: dict[str, dict[str, Any]] = {}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        kind, dot, name = key.strip().partition(".")
+        if not sep or not dot or not name:
+            raise SettingsError(f"expected TYPE.FIELD=VALUE (e.g. critical.max_speed='20000 rpm'); found {item!r}",
+                                "set")
+        if kind not in SETTINGS:
+            raise SettingsError(f"unknown analysis type '{kind}' in {item!r} (types: {', '.join(SETTINGS)})", "set")
+        fields = SETTINGS[kind].model_fields
+        if name not in fields or name == "type":
+            names = ", ".join(f for f in fields if f != "type")
+            raise SettingsError(f"unknown field '{name}' of '{kind}' in {item!r} (fields: {names})", "set")
+        value = value.strip()
+        if "list" in str(fields[name].annotation):
+            out.setdefault(kind, {}).setdefault(name, []).append(value)
+        else:
+            out.setdefault(kind, {})[name] = value
+    return out
+
+
+def plan(model, only: list[str] | None = None, sets: dict | None = None,
+         plot: bool | None = None) -> tuple[list[AnalysisSettings], bool]:
+    """The entries `run` computes, and whether they are the defaults (the file
+    lists none). ``only`` keeps those types (a type the file does not list
+    runs with its defaults); ``sets`` ({type: {field: value}}) overrides
+    fields of every entry of a type; ``plot=False`` drops the PNGs."""
+    entries = list(getattr(model, "analyses", []) or [])
+    default = not entries
+    if default:
+        entries = list(DEFAULT_ANALYSES)
+    if only:
+        for kind in only:
+            if kind not in SETTINGS:
+                raise SettingsError(f"unknown analysis type '{kind}' (types: {', '.join(SETTINGS)})", "only")
+        kept = [e for e in entries if e.type in only] if not default else []
+        kept += [_Missing(k) for k in dict.fromkeys(only) if all(e.type != k for e in kept)]
+        entries = kept
+    out = []
+    for entry in entries:
+        over = dict((sets or {}).get(entry.type, {}))
+        if plot is False and "plot" in SETTINGS[entry.type].model_fields:
+            over["plot"] = False
+        if isinstance(entry, _Missing) or over:
+            base = {} if isinstance(entry, _Missing) else entry.model_dump(exclude_unset=True)
+            try:
+                entry = SETTINGS[entry.type].model_validate({**base, **over, "type": entry.type})
+            except ValidationError as exc:
+                name, msg = _errors_text(exc)[0]
+                raise SettingsError(f"{entry.type}: {name}: {msg}" if name else f"{entry.type}: {msg}") from None
+        out.append(entry)
+    return out, default
+
+
+@dataclass
+class _Missing:
+    """A type asked for by ``--only`` that the file does not list (built from --set)."""
+
+    type: str
+
+
+# -- running one model file ----------------------------------------------------
+
+@dataclass
+class AnalysisRecord:
+    type: str
+    case: str | None
+    stem: str
+    status: str  #: ok | check failed | failed | invalid settings | error
+    message: str = ""
+    files: list[str] = field(default_factory=list)
+    settings: dict = field(default_factory=dict)
+    seconds: float = 0.0
+
+
+@dataclass
+class ModelRecord:
+    file: str
+    folder: str
+    name: str | None = None
+    sha256: str | None = None
+    status: str = "ok"  #: ok | failed | invalid
+    messages: list[str] = field(default_factory=list)
+    analyses: list[AnalysisRecord] = field(default_factory=list)
+    default_analyses: bool = False
+    warnings: list[str] = field(default_factory=list)
+    seconds: float = 0.0
+
+    @property
+    def exit_code(self) -> int:
+        if self.status == "invalid" or any(a.status == "invalid settings" for a in self.analyses):
+            return 2
+        return 0 if self.status == "ok" else 1
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ModelRecord":
+        d = dict(d)
+        d["analyses"] = [AnalysisRecord(**a) for a in d.get("analyses", [])]
+        return cls(**d)
+
+
+def run_json(record: ModelRecord, folder: Path) -> None:
+    """``run.json``: what the folder holds (deterministic: no times)."""
+    from types import SimpleNamespace
+
+    from .report import writers
+
+    model = SimpleNamespace(name=record.name, source=record.file, sha256=record.sha256)
+    settings = {"analyses": "default (the model file lists none)" if record.default_analyses else "model file"}
+    results = {"status": record.status, "messages": record.messages,
+               "analyses": [{"type": a.type, "case": a.case, "stem": a.stem, "status": a.status,
+                             "message": a.message, "files": a.files, "settings": a.settings}
+                            for a in record.analyses]}
+    writers.write_json(folder / "run.json", "run", model, settings, results, record.warnings)
+
+
+def run_analysis(model, settings: AnalysisSettings, folder: Path) -> Output:
+    """One entry through its registered function (KeyError: not registered)."""
+    return REGISTRY[settings.type].write(model, settings, folder)
+
+
+def run_model(path: Path, folder: Path, only: list[str] | None = None, sets: dict | None = None,
+              plot: bool | None = None, progress: Callable[[str, Any], None] | None = None,
+              console=None) -> ModelRecord:
+    """Load ``path`` and run its analyses into ``folder`` (never raises for a
+    bad model or a failing analysis: the record says what happened). Writes
+    ``run.json``. ``progress(event, value)`` gets ("analyses", n),
+    ("analysis", stem) and ("done", stem); ``console`` shows each table."""
+    from .model import ModelError, load_model
+    from .report import writers
+
+    t0 = time.perf_counter()
+    path, folder = Path(path), Path(folder)
+    record = ModelRecord(file=str(path), folder=str(folder))
+    progress = progress or (lambda event, value: None)
+    try:
+        model = load_model(path)
+    except ModelError as exc:
+        record.status, record.messages = "invalid", list(exc.errors)
+        record.sha256 = writers.file_sha256(path)
+        progress("analyses", 0)
+    else:
+        record.name, record.sha256, record.warnings = model.name, model.sha256, list(model.warnings)
+        try:
+            entries, record.default_analyses = plan(model, only, sets, plot)
+        except SettingsError as exc:
+            record.status, record.messages = "invalid", [exc.text()]
+            entries = []
+        progress("analyses", len(entries))
+        for settings in entries:
+            progress("analysis", settings.stem())
+            record.analyses.append(_run_one(model, settings, folder, console))
+            progress("done", settings.stem())
+        if record.status == "ok" and any(a.status != "ok" for a in record.analyses):
+            record.status = "failed"
+    record.seconds = time.perf_counter() - t0
+    folder.mkdir(parents=True, exist_ok=True)
+    run_json(record, folder)
+    return record
+
+
+def _run_one(model, settings: AnalysisSettings, folder: Path, console) -> AnalysisRecord:
+    t0 = time.perf_counter()
+    rec = AnalysisRecord(settings.type, settings.case, settings.stem(), "ok",
+                         settings=settings.model_dump(mode="json", exclude={"type", "case"}))
+    try:
+        entry = REGISTRY.get(settings.type)
+        if entry is None:
+            raise RunError(f"the '{settings.type}' analysis is not available in this version")
+        out = entry.write(model, settings, folder)
+        rec.files = list(out.files)
+        if out.check_failed:
+            rec.status, rec.message = "check failed", out.check_failed
+        if console is not None and entry.show is not None:
+            entry.show(model, settings, out, folder, console)
+    except SettingsError as exc:
+        rec.status, rec.message = "invalid settings", exc.text()
+    except RunError as exc:
+        rec.status, rec.message = "failed", str(exc)
+    except Exception as exc:  # an analysis that raises must not stop the others
+        rec.status, rec.message = "error", f"{type(exc).__name__}: {exc}"
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / f"{rec.stem}.error.txt").write_text(traceback.format_exc())
+    rec.seconds = time.perf_counter() - t0
+    return rec
+
+
+# -- eigen and critical ----------------------------------------------------------
+
+def _search(call):
+    """Run a zero-finder analysis; its failure is a RunError (exit 1)."""
+    from .analysis.nep import SearchFailed
+
+    try:
+        return call()
+    except SearchFailed as exc:
+        raise RunError(f"the eigenvalue search could not be completed: {exc}") from None
+
+
+def write_eigen(model, s: EigenSettings, folder: Path) -> Output:
+    """eigen.csv, eigen.json and (``plot``) the mode-shape eigen.png."""
+    from .analysis.eigen import eigen
+    from .report import plots, tables, writers
+
+    res = _search(lambda: eigen(model, s.speed, max_freq=s.max_freq, modes=s.modes))
+    stem, w = s.stem(), s.speed
+    rows = tables.eigen_rows(res)
+    writers.write_csv(folder / f"{stem}.csv", tables.EIGEN_COLUMNS, rows)
+    settings = {"speed_rad_s": w, "max_freq_rad_s": res.max_freq, "modes": s.modes,
+                "search_region": {"imag_min_rad_s": 1e-6 * res.max_freq, "imag_max_rad_s": res.max_freq,
+                                  "real_min_rad_s": -res.max_freq, "real_max_rad_s": res.max_freq}}
+    if s.case is not None:
+        settings["case"] = s.case
+    results = {"rigid_body_modes": res.rigid_body_modes, "modes": rows}
+    writers.write_json(folder / f"{stem}.json", "eigen", model, settings, results, res.warnings)
+    files = [f"{stem}.csv", f"{stem}.json"]
+    if s.plot:
+        plots.mode_shapes(res, folder / f"{stem}.png", f"{model.name}: modes at {w:.6g} rad/s")
+        if (folder / f"{stem}.png").exists():
+            files.append(f"{stem}.png")
+    return Output(files, rows, res)
+
+
+def show_eigen(model, s: EigenSettings, out: Output, folder: Path, console) -> None:
+    from rich.table import Table
+
+    w, res = s.speed, out.result
+    table = Table(title=f"{model.name}: eigenvalues at {w:.6g} rad/s ({w * RPM:.6g} rpm)")
+    for col in ("mode", "Re λ (rad/s)", "Im λ (rad/s)", "f (Hz)", "ζ", "log dec", "whirl"):
+        table.add_column(col, justify="right" if col != "whirl" else "left")
+    for r in out.rows:
+        table.add_row(str(r["mode"]), f"{r['real_rad_s']:.6g}", f"{r['imag_rad_s']:.10g}",
+                      f"{r['freq_hz']:.8g}", f"{r['damping_ratio']:.4g}", f"{r['log_dec']:.4g}", r["whirl"])
+    console.print(table)
+    if res.rigid_body_modes:
+        console.print(f"rigid-body modes at 0: {res.rigid_body_modes}")
+    console.print(f"reports: {folder}/" + ", ".join(out.files))
+
+
+CRITICAL_NOTE = "undamped: bearing and seal damping ignored (stiffness, including cross-coupling, kept)"
+
+
+def write_critical(model, s: CriticalSettings, folder: Path) -> Output:
+    """critical.csv and critical.json."""
+    from .analysis.critical import critical_speeds
+    from .report import tables, writers
+
+    names = [r.name for r in model.rotors]
+    if s.sync_rotor is not None and s.sync_rotor not in names:
+        raise SettingsError(f"unknown rotor '{s.sync_rotor}' (rotors: {', '.join(names)})", "sync_rotor")
+    res = _search(lambda: critical_speeds(model, max_speed=s.max_speed, sync_rotor=s.sync_rotor))
+    stem = s.stem()
+    rows = tables.critical_rows(res)
+    writers.write_csv(folder / f"{stem}.csv", tables.CRITICAL_COLUMNS, rows)
+    settings = {"max_speed_rad_s": res.max_speed, "sync_rotor": res.sync_rotor,
+                "rotor_ratios": {r.name: r.ratio for r in model.rotors}, "damping": "ignored"}
+    if s.case is not None:
+        settings["case"] = s.case
+    writers.write_json(folder / f"{stem}.json", "critical", model, settings,
+                       {"critical_speeds": rows, "note": CRITICAL_NOTE}, res.warnings)
+    return Output([f"{stem}.csv", f"{stem}.json"], rows, res)
+
+
+def show_critical(model, s: CriticalSettings, out: Output, folder: Path, console) -> None:
+    from rich.table import Table
+
+    res = out.result
+    table = Table(title=f"{model.name}: undamped critical speeds (sync rotor {res.sync_rotor})")
+    for col in ("#", "Ω (rad/s)", "Ω (rpm)", "whirl"):
+        table.add_column(col, justify="right" if col != "whirl" else "left")
+    for r in out.rows:
+        table.add_row(str(r["index"]), f"{r['speed_rad_s']:.8g}", f"{r['speed_rpm']:.8g}", r["whirl"])
+    console.print(table)
+    console.print(f"[dim]{CRITICAL_NOTE}; up to {res.max_speed:.6g} rad/s[/]")
+    console.print(f"reports: {folder}/" + ", ".join(out.files))
+
+
+register("eigen", write_eigen, "eigenvalues and modes at one speed", show_eigen)
+register("critical", write_critical, "undamped synchronous critical speeds", show_critical)
+
+
+# -- analyses whose subcommand writes the reports (cli_harmonic, cli_campbell) ---
+
+def _text(value) -> str | None:
+    """A settings value as the command-line text the subcommand parses."""
+    if value is None:
+        return None
+    if isinstance(value, float):
+        return repr(value)  # SI, exact
+    return str(value)
+
+
+def via_command(module: str, function: str, params: dict[str, str]):
+    """A ``write`` that calls the public subcommand function ``module.function``
+    (it loads the model file and writes the reports into ``out``): ``params``
+    maps its parameter names to settings fields. The reports are written in a
+    scratch folder and moved into place, renamed ``<type>-<case>*`` for a
+    case. Its exit 2 is a SettingsError, exit 1 a failed check (the reports
+    are kept); its printed output goes to the console when one is active."""
+
+    def write(model, s: AnalysisSettings, folder: Path) -> Output:
+        import typer
+
+        if model.source is None:
+            raise SettingsError(f"the '{s.type}' analysis needs the model file (the model has no source)")
+        func = getattr(importlib.import_module(module), function)
+        kwargs = {}
+        for param, name in params.items():
+            value = getattr(s, name)
+            kwargs[param] = value if isinstance(value, (bool, int, list)) and not isinstance(value, float) \
+                else _text(value)
+        folder.mkdir(parents=True, exist_ok=True)
+        # a case: written in a scratch folder, then renamed <type>-<case>*; else in place
+        target = folder if s.case is None else Path(tempfile.mkdtemp(dir=folder, prefix=f".{s.stem()}."))
+        before = {f.name: f.stat().st_mtime_ns for f in folder.iterdir() if f.is_file()}
+        err = io.StringIO()
+        code = 0
+        try:
+            with contextlib.redirect_stderr(err):
+                try:
+                    func(model_path=Path(model.source), out=target, **kwargs)
+                except typer.Exit as exc:
+                    code = exc.exit_code
+            message = " ".join(line.strip() for line in err.getvalue().splitlines()
+                               if line.strip() and not line.strip().startswith("warning:"))
+            message = message.removeprefix("error: ").strip()
+            if code == 2:
+                raise SettingsError(message or f"{s.type}: bad settings")
+            if code not in (0, 1):
+                raise RunError(message or f"{s.type}: exit code {code}")
+            files = []
+            if target is folder:  # the files this call wrote (new, or replaced)
+                files = sorted(f.name for f in folder.iterdir() if f.is_file() and f.name.startswith(s.type)
+                               and before.get(f.name) != f.stat().st_mtime_ns)
+            else:
+                for f in sorted(target.iterdir()):
+                    name = s.stem() + f.name[len(s.type):] if f.name.startswith(s.type) else f"{s.stem()}-{f.name}"
+                    os.replace(f, folder / name)
+                    files.append(name)
+            if code == 1 and not files:
+                raise RunError(message or f"{s.type}: the analysis failed")
+            return Output(files, check_failed=(message or "a check failed") if code == 1 else None)
+        finally:
+            if target is not folder:
+                shutil.rmtree(target, ignore_errors=True)
+
+    return write
+
+
+_COMMANDS = {
+    "unbalance": ("rotordtf.cli_harmonic", "unbalance",
+                  {"speeds": "speeds", "log": "log", "at": "at", "unbalance_": "unbalance",
+                   "moments_at": "moments_at", "plot": "plot"}, "unbalance response vs speed, peaks, AF, API 684"),
+    "orbit": ("rotordtf.cli_harmonic", "orbit",
+              {"speed": "speed", "at": "at", "unbalance_": "unbalance", "points": "points", "plot": "plot"},
+              "orbits at one speed"),
+    "frf": ("rotordtf.cli_harmonic", "frf",
+            {"freqs": "freqs", "force": "force", "at": "at", "speed": "speed", "synchronous": "synchronous",
+             "log": "log", "plot": "plot"}, "receptance to a unit harmonic force"),
+    "campbell": ("rotordtf.cli_campbell", "campbell",
+                 {"speeds": "speeds", "max_freq": "max_freq", "orders": "orders", "sync_rotor": "sync_rotor",
+                  "undamped": "undamped", "plot": "plot"}, "Campbell diagram, stability, order lines"),
+    "map": ("rotordtf.cli_campbell", "critical_map",
+            {"stiffness": "stiffness", "bearings": "bearings", "max_speed": "max_speed",
+             "sync_rotor": "sync_rotor", "plot": "plot"}, "undamped critical speed map vs bearing stiffness"),
+}
+
+for _name, (_module, _function, _params, _summary) in _COMMANDS.items():
+    register(_name, via_command(_module, _function, _params), _summary)
+
+
+# -- batch: many model files in parallel processes -------------------------------
+
+def discover(spec: str) -> list[Path]:
+    """Model files of ``DIR_OR_GLOB``: a folder (every ``*.yaml``/``*.yml``
+    below it), a glob (``models/**/*.yaml``) or one file; sorted."""
+    import glob
+
+    p = Path(spec)
+    if p.is_dir():
+        files = [f for f in p.rglob("*") if f.suffix in (".yaml", ".yml") and f.is_file()]
+    elif p.is_file():
+        files = [p]
+    else:
+        files = [Path(f) for f in glob.glob(spec, recursive=True) if Path(f).is_file()]
+    return sorted(set(files), key=lambda f: f.as_posix())
+
+
+def report_names(files: list[Path]) -> dict[Path, str]:
+    """Report folder name of each file: its stem; files sharing a stem are
+    told apart by their parent folders (``paper-shaft_disk``)."""
+    names = {}
+    for f in files:
+        same = [g for g in files if g.stem == f.stem]
+        if len(same) == 1:
+            names[f] = f.stem
+            continue
+        depth = 1
+        while depth < 20:
+            labels = ["-".join(g.parent.parts[-depth:] + (g.stem,)) for g in same]
+            if len(set(labels)) == len(labels):
+                break
+            depth += 1
+        names[f] = "-".join(f.parent.parts[-depth:] + (f.stem,)) or f.stem
+    return names
+
+
+_QUEUE = None  # a worker's event queue (set by the pool initializer)
+
+
+def _init_worker(queue) -> None:
+    global _QUEUE
+    _QUEUE = queue
+
+
+def _worker(path: str, folder: str, name: str, only, sets, plot) -> dict:
+    """Run one model in a worker process (its printing silenced); the record as a dict."""
+    queue = _QUEUE
+
+    def progress(event, value):
+        if queue is not None:
+            queue.put((name, event, value))
+
+    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
+        record = run_model(Path(path), Path(folder), only, sets, plot, progress)
+    return record.as_dict()
+
+
+def run_batch(files: list[Path], out: Path, jobs: int | None = None, only=None, sets=None, plot=None,
+              events: Callable[[str, str, Any], None] | None = None,
+              started: Callable[[], None] | None = None) -> list[ModelRecord]:
+    """`run_model` on every file in ``jobs`` processes (default: the cores),
+    into ``out/<name>/``; ``events(name, event, value)`` reports progress
+    ("queued", "analyses", "analysis", "done", "finished"). A model that
+    fails, or a worker that dies, is a record, never an exception. Records
+    in the order of ``files``. ``started()`` is called once the worker
+    processes exist (start a progress display there: no thread is running
+    in the parent when the workers are forked)."""
+    import multiprocessing as mp
+    import queue as queue_mod
+    from concurrent.futures import ProcessPoolExecutor, wait, FIRST_COMPLETED
+
+    events = events or (lambda name, event, value: None)
+    names = report_names(files)
+    jobs = max(1, jobs or os.cpu_count() or 1)
+    records: dict[str, ModelRecord] = {}
+    for f in files:
+        events(names[f], "queued", str(f))
+    methods = mp.get_all_start_methods()
+    ctx = mp.get_context("fork" if "fork" in methods and os.name == "posix" and
+                         os.uname().sysname == "Linux" else "spawn")
+    q = ctx.Queue()
+
+    def drain():
+        while True:
+            try:
+                name, event, value = q.get_nowait()
+            except queue_mod.Empty:
+                return
+            events(name, event, value)
+
+    with ProcessPoolExecutor(max_workers=min(jobs, max(1, len(files))), mp_context=ctx,
+                             initializer=_init_worker, initargs=(q,)) as pool:
+        futures = {pool.submit(_worker, str(f), str(out / names[f]), names[f], only, sets, plot): f
+                   for f in files}
+        pending = set(futures)
+        if started is not None:
+            started()
+        while pending:
+            done, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
+            drain()
+            for fut in done:
+                f = futures[fut]
+                try:
+                    rec = ModelRecord.from_dict(fut.result())
+                except Exception as exc:  # the worker died (e.g. killed, out of memory)
+                    rec = ModelRecord(file=str(f), folder=str(out / names[f]), status="failed",
+                                      messages=[f"the worker process failed: {type(exc).__name__}: {exc}"])
+                records[names[f]] = rec
+                events(names[f], "finished", rec)
+        drain()
+    q.close()
+    return [records[names[f]] for f in files]
+
+
+def index_json(records: list[ModelRecord], out: Path, spec: str) -> dict:
+    """``index.json`` of a batch folder (deterministic: no times, sorted by name)."""
+    from .report import writers
+    from . import __version__
+
+    models = []
+    for rec in sorted(records, key=lambda r: Path(r.folder).name):
+        models.append({"report": Path(rec.folder).name, "file": rec.file, "name": rec.name, "sha256": rec.sha256,
+                       "status": rec.status, "messages": rec.messages,
+                       "analyses": [{"type": a.type, "case": a.case, "stem": a.stem, "status": a.status,
+                                     "message": a.message, "files": a.files} for a in rec.analyses]})
+    doc = {"index": "batch", "rotordtf_version": __version__, "number_format": writers.NUMBER_FORMAT,
+           "models_spec": spec,
+           "counts": {"models": len(records), "ok": sum(r.status == "ok" for r in records),
+                      "failed": sum(r.status != "ok" for r in records)},
+           "models": models}
+    import json
+
+    writers.atomic_write(out / "index.json", (json.dumps(writers._jsonable(doc), indent=2) + "\n").encode())
+    return doc
