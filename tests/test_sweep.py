@@ -257,3 +257,34 @@ def test_failed_point_recorded_exit_1(tmp_path, monkeypatch):
     assert rows[1]["crit1_rad_s"] == ""
     doc = json.load(open(tmp_path / "sweep.json"))
     assert doc["results"]["failed"] == [{"point": 1, "status": "failed: RuntimeError: boom"}]
+
+
+def test_peaks_collect_equals_unbalance_response(tmp_path):
+    from rotordtf.analysis import harmonic
+    from rotordtf.analysis.locations import default_locations
+
+    model = load_model(ROOT / "models" / "harmonic" / "dual_rotor_unbalance.yaml")
+    study = prepare(model, ["bearings.B2.kxx,bearings.B2.kyy=1.75e7,2e7"], ["peaks:2"],
+                    options={"speeds": np.linspace(600, 1400, 33)})
+    rows = read(run(study, tmp_path, jobs=1, plot=False).csv)
+    for r, k in zip(rows, (1.75e7, 2e7)):
+        m = model.model_copy(deep=True)
+        m.bearings[1].kxx = m.bearings[1].kyy = k
+        m = Model.model_validate(m.model_dump(by_alias=True))
+        ref = harmonic.unbalance(m, np.linspace(600, 1400, 33), default_locations(m), moment_speeds=[])
+        top = max(ref.peaks, key=lambda p: p.amplitude)
+        assert r["peak1_rad_s"] == fmt(top.speed) and r["peak1_af"] == fmt(top.af)
+        assert r["peak1_location"] == top.location and r["n_peaks"] == "2"
+    assert float(rows[0]["peak1_rad_s"]) == pytest.approx(765, abs=1)  # the published 765 and 1244 rad/s
+    assert float(rows[0]["peak2_rad_s"]) == pytest.approx(1244, abs=1)
+
+
+def test_onset_collect(tmp_path):
+    res = cli("sweep", TWO_BEARINGS, "--set", "bearings.B1.kxy,bearings.B2.kxy=0,4e6", "--collect", "onset",
+              "--speeds", "50:1500:6", "--jobs", "1", "--no-plot", "--out", tmp_path)
+    assert res.exit_code == 0, res.output
+    rows = read(tmp_path / "sweep.csv")
+    assert [r["onset_status"] for r in rows] == ["stable", "unstable_at_start"]
+    assert rows[1]["onset_rad_s"] == "50"
+    res = cli("sweep", TWO_BEARINGS, "--set", "bearings.B1.kxy=0,1", "--collect", "onset", "--out", tmp_path)
+    assert res.exit_code == 2 and "--speeds" in res.output

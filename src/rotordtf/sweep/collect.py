@@ -12,7 +12,9 @@
 - ``peaks`` or ``peaks:N`` (default N = 4), if ``rotordtf.analysis.harmonic``
   is installed: the unbalance response peaks of the model's unbalances over
   ``speeds`` (a speed grid, required), at ``at`` (locations; default every
-  disk node), the N largest by amplitude sorted by speed:
+  disk node); peaks of one critical speed seen at several locations (speeds
+  within 0.5 %) count once, at the location where it is largest
+  (``n_peaks`` distinct peaks); the N largest, sorted by speed:
   ``peakK_rad_s, peakK_amplitude_m, peakK_location, peakK_af, peakK_sm_required_pct,
   peakK_sm_actual_pct, peakK_sm_status``.
 - ``onset``, if ``rotordtf.analysis.campbell`` is installed: the onset of
@@ -37,6 +39,8 @@ __all__ = ["parse_collect", "columns", "collect", "plot_families", "available"]
 RPM = 60 / (2 * np.pi)
 DEFAULT_CRITICAL = 4
 DEFAULT_PEAKS = 4
+#: peaks at different locations closer than this (relative speed) are one critical speed
+PEAK_MERGE = 5e-3
 
 
 def available(name: str) -> bool:
@@ -170,9 +174,12 @@ def _peaks(model, spec: dict) -> dict:
 
     locations = parse_locations(model, spec["at"])
     res = harmonic.unbalance(model, np.asarray(spec["speeds"]), locations, moment_speeds=[])
-    peaks = sorted(res.peaks, key=lambda p: -p.amplitude)[:spec["count"]]
-    peaks.sort(key=lambda p: (p.speed, p.location))
-    row = {"n_peaks": len(res.peaks)}
+    distinct = []  # one peak per critical speed: the location where it is largest
+    for p in sorted(res.peaks, key=lambda p: (-p.amplitude, p.speed, p.location)):
+        if all(abs(p.speed - q.speed) > PEAK_MERGE * q.speed for q in distinct):
+            distinct.append(p)
+    peaks = sorted(distinct[:spec["count"]], key=lambda p: p.speed)
+    row = {"n_peaks": len(distinct)}
     for k in range(spec["count"]):
         p = peaks[k] if k < len(peaks) else None
         m = p.margin if p is not None else None
