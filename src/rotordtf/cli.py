@@ -41,8 +41,8 @@ def load(path: Path):
         for line in exc.errors:
             err_console.print(line, highlight=False, soft_wrap=True, markup=False)
         raise typer.Exit(2)
-    for w in model.warnings:
-        err_console.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)
+    for w in model.warnings:  # already "FILE:LINE:COL: PATH: warning: ..."
+        err_console.print(w, style="yellow", highlight=False, soft_wrap=True, markup=False)
     return model
 
 
