@@ -260,3 +260,20 @@ def test_several_problems_are_all_reported(tmp_path):
     lines = [x for x in res.output.splitlines() if x.startswith(f"{path}:")]
     assert res.exit_code == 2 and len(lines) == 3, res.output
     assert [int(x[len(str(path)) + 1:].split(":")[0]) for x in lines] == [12, 14, 17]
+
+
+def test_null_material_of_a_shaft_segment_is_an_error(tmp_path):
+    from rotordtf.model import ModelError, loads_model
+
+    text = """name: x
+materials: {st: {E: 2e11, rho: 7800}}
+rotors:
+  - name: r
+    nodes: [{id: a, z: 0}, {id: b, z: 0.5}]
+    segments: [{id: s, from: a, to: b, material: null, d_outer: 0.04}]
+supports: [{node: a}, {node: b}]
+"""
+    with pytest.raises(ModelError) as err:
+        loads_model(text, source="m.yaml")
+    assert "m.yaml:6:" in str(err.value) and "rotors[0].segments[0].material" in str(err.value)
+    assert "found null" in str(err.value)

@@ -192,6 +192,9 @@ class _Checker:
                 elif mat is None and seg.get("rigid") is not True and "material" not in seg:
                     self.err(path + ("material",), "missing: this field is required (only a rigid "
                              "segment has no material)")
+                elif mat is None and seg.get("rigid") is not True and seg.get("material", 0) is None:
+                    self.err(path + ("material",), "expected a material name (only a rigid segment "
+                             "has no material); found null")
                 (a, ia), (b, ib) = ends
                 complete = complete and bool(ia and ib)
                 if ia and ib:
