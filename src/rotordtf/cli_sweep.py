@@ -50,7 +50,7 @@ def sweep(
     at: Optional[str] = typer.Option(None, "--at", help="peaks: comma-separated locations (default: every disk node)."),
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Local worker processes (default: the CPUs; 1: this process)."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask distributed scheduler address "
-                                            "(tcp://host:8786); needs rotordtf[cluster]."),
+                                            "(tcp://host:8786); needs dask.distributed (extra: cluster)."),
     resume: bool = typer.Option(False, "--resume", help="Continue an interrupted study in --out: skip the points already in sweep.csv."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Write sweep.png."),
