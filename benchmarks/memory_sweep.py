@@ -13,11 +13,15 @@ unknowns are kept.  Prints one JSON line.
 from __future__ import annotations
 
 import json
+import os
 import resource
 import sys
 import time
 
-import numpy as np
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
 from threadpoolctl import threadpool_limits
 
 threadpool_limits(1)

@@ -31,13 +31,22 @@ import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
+# One BLAS/OpenMP thread for both codes, set before numpy/scipy load their
+# OpenBLAS builds (scipy bundles its own: a threadpool_limits call made before
+# scipy.linalg is imported does not reach it, and multithreaded OpenBLAS on
+# ROSS's small lu_solve calls runs ~1000x slower on a loaded 2-core machine).
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
+import scipy.linalg  # noqa: E402,F401 - load scipy's BLAS before limiting it
+import scipy.sparse.linalg  # noqa: E402,F401
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
-from threadpoolctl import threadpool_limits  # noqa: E402
+from threadpoolctl import threadpool_info, threadpool_limits  # noqa: E402
 
 threadpool_limits(1)
 
@@ -474,6 +483,7 @@ def targets(results):
                 elif r["err"] >= 1e-8:
                     bad.append(f"{res['case']}/{r['question']} ({fmt_e(r['err'])}, but the reference is "
                                f"only good to {floor:.1e})")
+    bad = list(dict.fromkeys(bad))  # the harmonic and engine unbalance rows give one entry
     out.append("- rotordtf relative error < 1e-8 wherever the reference allows: "
                + ("met in every row." if not bad else "not shown for " + "; ".join(bad) + "."))
     return out
@@ -555,7 +565,8 @@ def main(argv=None):
         "rotordtf": rotordtf.__version__,
         "ross-rotordynamics": ross.__version__,
         "numpy / scipy / numba": f"{np.__version__} / {scipy.__version__} / {numba.__version__}",
-        "BLAS threads": "1 (threadpoolctl)",
+        "BLAS threads": "1 (OMP/OPENBLAS_NUM_THREADS=1 before import, and threadpoolctl): "
+                        + ", ".join(f"{d['internal_api']} {d['num_threads']}" for d in threadpool_info()),
         "import ross (not timed)": f"{t_imp:.1f} s; first ROSS calls (numba JIT, not timed) {t_jit:.1f} s",
         "repeats": repeats,
         "budget": args.budget,
