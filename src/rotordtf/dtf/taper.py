@@ -90,12 +90,19 @@ def varying_transfer(s, spin, section_at: Callable[[float], Section], z0: float,
 def steps_for_tolerance(s_max: complex, spin: float, section_at, z0: float, length: float,
                         tol: float, method: str = "magnus", start: int = 2, limit: int = 4096) -> int:
     """Smallest power-of-two step count whose transfer matrix at ``s_max`` agrees
-    with twice as many steps to ``tol`` (relative, max norm)."""
-    n = start
-    t = varying_transfer(np.array([s_max]), spin, section_at, z0, length, n, method)
+    with twice as many steps to ``tol`` (relative, max norm of the span's scaled
+    matrix): its error is then about ``tol`` (the doubled count's is ``tol/2^order``)."""
+    ref = section_at(z0 + 0.5 * length)
+    sc = state_scale(ref, length)
+
+    def scaled(n):
+        t = varying_transfer(np.array([s_max]), spin, section_at, z0, length, n, method)[0]
+        return t * sc[:, None] / sc[None, :]
+
+    n, t = start, scaled(start)
     while n < limit:
-        t2 = varying_transfer(np.array([s_max]), spin, section_at, z0, length, 2 * n, method)
+        t2 = scaled(2 * n)
         if np.max(np.abs(t2 - t)) <= tol * np.max(np.abs(t2)):
-            return 2 * n
+            return n
         n, t = 2 * n, t2
     return n
