@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
+from ..dtf.lumped import thin_disk
 from ..dtf.segment import stiffness_from_transfer
 from ..dtf.system import NDOF, System
 
@@ -28,14 +29,21 @@ def _coefficients(values: np.ndarray, w: np.ndarray, radius: float) -> list[np.n
     return [np.tensordot(w ** (-k), values, axes=(0, 0)) / len(w) / radius**k for k in range(3)]
 
 
-def quadratic_model(system: System, speed: float):
-    """``(K, C, M, keep)`` over node displacements (physical units), or None.
+def _rigid_link(h: float) -> np.ndarray:
+    """``a_j = R a_i`` across a rigid body of length ``h`` (m)."""
+    r = np.eye(NDOF)
+    r[0, 3], r[2, 1] = h, -h
+    return r
 
-    None when a span has no dynamic stiffness (rigid bodies), where this
-    model does not apply.  ``keep`` masks the unknowns left by the supports.
+
+def quadratic_model(system: System, speed: float):
+    """``(K, C, M, N)``: the quadratic model on free coordinates ``q``, ``a = N q``.
+
+    ``a`` stacks the physical displacements of every node of the system (its
+    span junctions included), node by node.  Rigid bodies are exact
+    constraints ``a_j = R a_i`` with their mass and gyroscopic inertia carried
+    by the start node; pinned supports are constraints ``u = v = 0``.
     """
-    if any(sp.piece.kind == "rigid" for sp in system.spans):
-        return None
     radius = 0.25 * system.max_s
     w = np.exp(2j * np.pi * np.arange(POINTS) / POINTS)
     s = radius * w
@@ -48,17 +56,31 @@ def quadratic_model(system: System, speed: float):
             m[np.ix_(idx, idx)] += c
 
     dof = lambda node: NDOF * node + np.arange(NDOF)  # noqa: E731
+    constraints = []
     for sp in system.spans:
+        if sp.piece.kind == "rigid":
+            body, link = sp.piece.body, _rigid_link(sp.length)
+            centre = _rigid_link(sp.length / 2)
+            disk = thin_disk("", "", body.m, body.i_d, body.i_p, sp.ratio).value(s, sp_speed)
+            scatter(dof(sp.start), _coefficients(centre.T @ disk @ centre, w, radius))
+            row = np.zeros((NDOF, n))
+            row[:, dof(sp.end)] = np.eye(NDOF)
+            row[:, dof(sp.start)] = -link
+            constraints.append(row)
+            continue
         d = stiffness_from_transfer(sp.transfer(s, sp_speed))
         scatter(np.concatenate([dof(sp.start), dof(sp.end)]), _coefficients(d, w, radius))
     for part in system.parts:
         idx = np.concatenate([dof(system.node_index[nd]) for nd in part.nodes])
         scatter(idx, _coefficients(part.value(s, sp_speed, system.damped), w, radius))
-    keep = np.ones(n, bool)
     for sup in system.model.supports:
-        keep[dof(system.node_index[sup.node])[[0, 2]]] = False
-    k, c, m = (x[np.ix_(keep, keep)] for x in mats)
-    return k, c, m, keep
+        row = np.zeros((2, n))
+        row[0, dof(system.node_index[sup.node])[0]] = 1.0
+        row[1, dof(system.node_index[sup.node])[2]] = 1.0
+        constraints.append(row)
+    basis = scipy.linalg.null_space(np.vstack(constraints)) if constraints else np.eye(n)
+    k, c, m = (basis.T @ x @ basis for x in mats)
+    return k, c, m, basis
 
 
 def estimates(system: System, speed: float, vectors: bool = False):
@@ -70,7 +92,7 @@ def estimates(system: System, speed: float, vectors: bool = False):
     model = quadratic_model(system, speed)
     if model is None:
         return (None, None) if vectors else None
-    k, c, m, keep = model
+    k, c, m, basis = model
     n = k.shape[0]
     eye, zero = np.eye(n), np.zeros((n, n))
     a = np.block([[zero, eye], [-k, -c]])
@@ -85,9 +107,7 @@ def estimates(system: System, speed: float, vectors: bool = False):
     lam, vec = lam[sel], vec[:n, sel]
     order = np.argsort(lam.imag)
     lam, vec = lam[order], vec[:, order]
-    nodal = np.zeros((len(keep), len(lam)), complex)
-    nodal[keep] = vec
-    return lam, bordered_vectors(system, speed, lam, nodal)
+    return lam, bordered_vectors(system, speed, lam, basis @ vec)
 
 
 def bordered_vectors(system: System, speed: float, lam: np.ndarray, nodal: np.ndarray) -> np.ndarray:
@@ -103,6 +123,8 @@ def bordered_vectors(system: System, speed: float, lam: np.ndarray, nodal: np.nd
         full[system._dofs(i)] = nodal[NDOF * i: NDOF * (i + 1)]
     t = system.span_transfers(lam, np.full(len(lam), speed, complex))  # (nspan, m, 8, 8)
     for k, sp in enumerate(system.spans):
+        if sp.piece.kind == "rigid":
+            continue  # no Tas to invert: its start force is left for Newton to find
         ai, aj = full[system._dofs(sp.start)].T, full[system._dofs(sp.end)].T  # (m, 4)
         rhs = aj - np.einsum("mij,mj->mi", t[k, :, :4, :4], ai)
         full[system._dofs(sp.block)] = np.linalg.solve(t[k, :, :4, 4:], rhs[..., None])[..., 0].T
