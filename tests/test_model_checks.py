@@ -221,7 +221,7 @@ def test_intershaft_bearing_at_different_z_warns(tmp_path):
     res = validate(path)
     assert res.exit_code == 0, res.output
     line = _line(text, "id: X1")
-    assert (f"warning: {path}:{line}:5: intershaft_bearings[0]: warning: intershaft bearing 'X1' joins "
+    assert (f"{path}:{line}:5: intershaft_bearings[0]: warning: intershaft bearing 'X1' joins "
             "nodes at different axial positions (inner z = 0 m, outer z = 0.5 m)") in res.output
 
 
