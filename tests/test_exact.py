@@ -134,3 +134,22 @@ def test_a_missing_estimate_is_caught_by_the_count(monkeypatch):
     assert E._from_estimates(EigenFunction(system, 300.0), E.search_box(f)) is None
     crippled = eigen(model, 300.0, modes=6)  # falls back to the contour solver
     np.testing.assert_allclose(crippled.eigenvalues, honest.eigenvalues, rtol=1e-11)
+
+
+def test_critical_estimates_path_and_contour_path_agree():
+    from rotordtf.analysis import critical as C
+    from rotordtf.analysis.functions import SyncFunction
+
+    model = load_model("models/paper/dual_rotor.yaml")
+    system = C._system(model, 1500.0, 1.0)
+    fn = SyncFunction(system, 1.0)
+    fast = C._from_estimates(fn, C._box(1500.0))
+    full = nep_find(fn, C._box(1500.0))
+    assert fast is not None
+    np.testing.assert_allclose([z.z for z in fast], [z.z for z in full], rtol=1e-11)
+
+
+def nep_find(fn, box):
+    from rotordtf.analysis import nep
+
+    return sorted(nep.find_zeros(fn, box), key=lambda zr: zr.z.real)

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..dtf.system import System
-from . import nep
+from . import guess, nep
 from .eigen import classify, first_estimate
 from .functions import SyncFunction
 
@@ -56,6 +56,51 @@ def _system(model, w: float, ratio: float) -> System:
     return System(model, 1.2 * abs(ratio) * w, 1.2 * rmax * w, damped=False)
 
 
+def _range_for(model, ratio: float, count: int) -> tuple[float, System]:
+    """A speed range holding about ``count`` zeros, and its System: grows ×2 from a
+    low estimate until the estimates (or the exact count) reach ``count``; the
+    range then ends midway between the ``count``-th estimate and the next."""
+    w = 10 * first_estimate(model)
+    for _ in range(40):
+        system = _system(model, w, ratio)
+        est = guess.sync_estimates(system, ratio)[0]
+        est = est[(est.real > 1e-6 * w) & (est.real <= w) & (np.abs(est.imag) <= 0.1 * w)]
+        if len(est) > count:
+            return 0.5 * (est[count - 1].real + est[count].real), system
+        if nep.ContourCounter(SyncFunction(system, ratio)).count(_box(w)) >= count:
+            return w, system
+        w *= 2.0
+    return w, system
+
+
+def _from_estimates(fn: SyncFunction, box: nep.Box) -> list[nep.Zero] | None:
+    """Zeros in ``box`` by Newton from the quadratic model's estimates, accepted only
+    if the exact count of ``box`` agrees; None (use the contour solver) otherwise."""
+    est, x0 = guess.sync_estimates(fn.system, fn.ratio)
+    sel = (est.real >= 0.5 * box.x0) & (est.real <= 1.05 * box.x1) & (np.abs(est.imag) <= 1.05 * box.y1)
+    if not sel.any():
+        return None
+    z, _, ok = nep.newton_batch(fn, est[sel], x0[:, sel])
+    z = z[ok & np.isfinite(z)]
+    z = z[np.array([box.contains(complex(v)) for v in z], bool)]
+    zeros = []
+    for g in nep.cluster(z, 1e-8 * box.x1):
+        zc = complex(np.mean(z[g]))
+        if len(g) > 1:
+            r = 1e-6 * abs(zc)
+            if nep.circle_count(fn, zc, r, nep.circle_samples(fn, zc, r, 16)[2]) != len(g):
+                return None
+        zeros.append(nep.Zero(zc, len(g), np.empty((fn.n, 0))))
+    try:
+        if nep.ContourCounter(fn).count(box) != sum(zr.multiplicity for zr in zeros):
+            return None
+    except (nep.RootOnContour, nep.SearchFailed):
+        return None
+    for zr in zeros:
+        zr.vectors, zr.residual = nep.null_space(fn, zr.z, zr.multiplicity)
+    return sorted(zeros, key=lambda zr: zr.z.real)
+
+
 def critical_speeds(model, max_speed: float | None = None, sync_rotor: str | None = None,
                     count: int | None = None) -> CriticalResult:
     """Undamped synchronous critical speeds of ``model`` up to ``max_speed`` (rad/s).
@@ -74,18 +119,14 @@ def critical_speeds(model, max_speed: float | None = None, sync_rotor: str | Non
 
         return critical_speeds_tabulated(model, max_speed, sync_rotor, count)
     if max_speed is None:
-        count = DEFAULT_COUNT if count is None else count
-        w = 10 * first_estimate(model)
-        for _ in range(40):
-            fn = SyncFunction(_system(model, w, ratio), ratio)
-            if nep.ContourCounter(fn).count(_box(w)) >= count:
-                break
-            w *= 2.0
+        w, system = _range_for(model, ratio, DEFAULT_COUNT if count is None else count)
     else:
         w = float(max_speed)
-    system = _system(model, w, ratio)
+        system = _system(model, w, ratio)
     fn = SyncFunction(system, ratio)
-    zeros = nep.find_zeros(fn, _box(w))
+    zeros = _from_estimates(fn, _box(w))
+    if zeros is None:
+        zeros = nep.find_zeros(fn, _box(w))
     speeds, words, inds, shapes, warnings = [], [], [], [], []
     for zr in zeros:
         if abs(zr.z.imag) > REAL_TOL * abs(zr.z):

@@ -116,18 +116,40 @@ def bordered_vectors(system: System, speed: float, lam: np.ndarray, nodal: np.nd
     Each span's start force follows from its end displacements exactly,
     ``σ = Tas⁻¹ (a_j − Taa a_i)`` at ``s = λ``; only the nodes' force balance
     is then off, by the estimate's error.  ``nodal`` is (4 × nodes, m),
-    physical, in node order.
+    physical, in node order; ``speed`` a scalar or one per estimate.
     """
     full = np.zeros((len(system.keep), len(lam)), complex)
     for i in range(len(system.nodes)):
         full[system._dofs(i)] = nodal[NDOF * i: NDOF * (i + 1)]
-    t = system.span_transfers(lam, np.full(len(lam), speed, complex))  # (nspan, m, 8, 8)
+    speeds = np.broadcast_to(np.asarray(speed, complex), np.shape(lam))
+    t = system.span_transfers(lam, speeds)  # (nspan, m, 8, 8)
     for k, sp in enumerate(system.spans):
         if sp.piece.kind == "rigid":
             continue  # no Tas to invert: its start force is left for Newton to find
         ai, aj = full[system._dofs(sp.start)].T, full[system._dofs(sp.end)].T  # (m, 4)
         rhs = aj - np.einsum("mij,mj->mi", t[k, :, :4, :4], ai)
-        full[system._dofs(sp.block)] = np.linalg.solve(t[k, :, :4, 4:], rhs[..., None])[..., 0].T
+        full[system._dofs(sp.block)] = (np.linalg.pinv(t[k, :, :4, 4:]) @ rhs[..., None])[..., 0].T
     scaled = full * system.unknown_scale[:, None]
     out = scaled[system.keep]
     return out / np.linalg.norm(out, axis=0, keepdims=True)
+
+
+def sync_estimates(system: System, ratio: float):
+    """Synchronous critical-speed estimates ``Ω`` (rad/s, ``Re Ω > 0``) and start vectors.
+
+    For an undamped system the quadratic model at ``s = j r Ω`` reads
+    ``K − Ω² (r² M − j r G) = 0`` (``G`` the gyroscopic matrix per unit speed):
+    a linear eigenproblem in ``Ω²``.  Returns the estimates sorted by ``Re Ω``
+    and vectors for Newton on ``Ω ↦ M(j r Ω, Ω)`` (``system.n`` × m).
+    """
+    k, c1, m, basis = quadratic_model(system, 1.0)
+    mu, vec = scipy.linalg.eig(k, ratio**2 * m - 1j * ratio * c1)
+    ok = np.isfinite(mu)
+    omega = np.sqrt(mu[ok].astype(complex))
+    omega = np.where(omega.real < 0, -omega, omega)
+    vec = vec[:, ok]
+    near = np.abs(omega) <= system.max_s / abs(ratio)  # the system is built for these
+    omega, vec = omega[near], vec[:, near]
+    order = np.argsort(omega.real)
+    omega, vec = omega[order], vec[:, order]
+    return omega, bordered_vectors(system, omega, 1j * ratio * omega, basis @ vec)
