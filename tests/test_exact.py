@@ -153,3 +153,17 @@ def nep_find(fn, box):
     from rotordtf.analysis import nep
 
     return sorted(nep.find_zeros(fn, box), key=lambda zr: zr.z.real)
+
+
+def test_critical_speeds_drop_cross_coupling_and_say_so():
+    """The classic undamped model: cross-coupled bearing stiffness (which moves the
+    eigenvalues off the imaginary axis) is dropped, and the report says so."""
+    base = open("models/catalogue/two_disk_bearings.yaml").read()
+    coupled = base.replace("kxx: 2.0e7", "kxx: 2.0e7, kxy: 1.0e7, kyx: -1.0e7", 1)
+    assert coupled != base
+    plain = critical_speeds(loads_model(base), max_speed=900.0)
+    cc = critical_speeds(loads_model(coupled), max_speed=900.0)
+    np.testing.assert_allclose(cc.speeds, plain.speeds, rtol=1e-12)
+    assert cc.whirl == plain.whirl
+    assert any("cross-coupled stiffness of B1 ignored" in w for w in cc.warnings)
+    assert not plain.warnings

@@ -65,9 +65,9 @@ def test_batch_reports_index_and_html(reports):
     assert [m["report"] for m in index["models"]] == ["shaft_disk", "two_disk_bearings"]
     two = next(m for m in index["models"] if m["report"] == "two_disk_bearings")
     assert [a["stem"] for a in two["analyses"]] == ["critical", "eigen"]
-    assert set(two["analyses"][1]["files"]) == {"eigen.csv", "eigen.json", "eigen.png"}
+    assert set(two["analyses"][1]["files"]) == {"eigen.csv", "eigen-shapes.csv", "eigen.json", "eigen.png"}
     shaft = next(m for m in index["models"] if m["report"] == "shaft_disk")
-    assert shaft["analyses"][1]["files"] == ["eigen-fast.csv", "eigen-fast.json"]
+    assert shaft["analyses"][1]["files"] == ["eigen-fast.csv", "eigen-fast-shapes.csv", "eigen-fast.json"]
     rows = list(csv.DictReader(open(old / "shaft_disk" / "critical.csv")))
     assert [r["whirl"] for r in rows] == ["backward", "forward", "backward"]
     assert float(rows[1]["speed_rad_s"]) == pytest.approx(306.06, rel=1e-4)
@@ -204,7 +204,7 @@ def test_run_and_subcommands_share_the_settings(tmp_path):
     res = cli("run", model, "--only", "eigen", "--set", "eigen.modes=2", "--set", "eigen.case=two",
               "--out", tmp_path / "o")
     assert res.exit_code == 0, res.output
-    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["eigen-two.csv", "eigen-two.json", "run.json"]
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["eigen-two-shapes.csv", "eigen-two.csv", "eigen-two.json", "run.json"]
     for args, needle in ((("--set", "eigen.nope=1"), "nope"), (("--only", "bogus"), "bogus"),
                          (("--set", "critical.max_speed=3 kg"), "max_speed")):
         res = cli("run", model, *args, "--out", tmp_path / "bad")

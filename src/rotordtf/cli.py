@@ -59,8 +59,15 @@ def quantity(text: Optional[str], unit: str, name: str) -> Optional[float]:
 
 
 def out_dir(model_path: Path, out: Optional[Path]) -> Path:
-    """Report folder: ``--out`` or ``reports/<model file stem>/``."""
-    return out if out is not None else Path("reports") / model_path.stem
+    """Report folder: ``--out`` or ``reports/<model file stem>/``; exit 2 if it (or a
+    parent) is an existing file — checked before any computation."""
+    folder = out if out is not None else Path("reports") / model_path.stem
+    for p in (folder, *folder.parents):
+        if p.exists():
+            if not p.is_dir():
+                fail(f"--out: {p} is a file, not a folder")
+            break
+    return folder
 
 
 def version_callback(value: bool):

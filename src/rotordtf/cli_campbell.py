@@ -46,7 +46,7 @@ def campbell(
     max_freq: Optional[str] = typer.Option(None, "--max-freq", help="Track every mode up to this frequency (rad/s or '500 Hz'). Default: 1.2 × the highest order line at the top speed."),
     orders: str = typer.Option("1", "--orders", help="Excitation orders, comma-separated ('1,2,0.5')."),
     sync_rotor: Optional[str] = typer.Option(None, "--sync-rotor", help="Rotor whose speed the order lines follow (default: the first)."),
-    undamped: bool = typer.Option(False, "--undamped", help="Diagram of the undamped system (bearing damping dropped)."),
+    undamped: bool = typer.Option(False, "--undamped", help="Diagram of the undamped system (bearing damping and cross-coupled stiffness dropped)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Write campbell.png."),
 ):
@@ -57,6 +57,8 @@ def campbell(
 
     model = load(model_path)
     sp = _range(speeds, "rad/s", "--speeds")
+    if len(sp) < 2:
+        fail("--speeds: expected at least 2 speeds (START:STOP:N with N >= 2)")
     if len(sp) > 1 and np.any(np.diff(sp) <= 0):
         fail("--speeds: expected increasing speeds (START < STOP)")
     if np.any(sp < 0):
@@ -98,7 +100,7 @@ def campbell(
         table.add_row(f"{r['order']:g}×", str(r["branch"]), f"{r['speed_rad_s']:.8g}", f"{r['speed_rpm']:.8g}",
                       f"{r['freq_hz']:.6g}", r["whirl"])
     console.print(table)
-    console.print(f"{len(res.branches)} branches over {len(sp)} speeds up to {res.max_freq:.6g} rad/s; "
+    console.print(f"{len(res.branches)} branches below {res.max_freq:.6g} rad/s over {len(sp)} speeds; "
                   f"stability: {camp.onset['note']}")
     for w in warns:
         err_console.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)

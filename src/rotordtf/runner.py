@@ -347,7 +347,8 @@ def write_eigen(model, s: EigenSettings, folder: Path) -> Output:
         settings["case"] = s.case
     results = {"rigid_body_modes": res.rigid_body_modes, "modes": rows}
     writers.write_json(folder / f"{stem}.json", "eigen", model, settings, results, res.warnings)
-    files = [f"{stem}.csv", f"{stem}.json"]
+    writers.write_csv(folder / f"{stem}-shapes.csv", tables.SHAPE_COLUMNS, tables.shape_rows(res))
+    files = [f"{stem}.csv", f"{stem}-shapes.csv", f"{stem}.json"]
     if s.plot:
         plots.mode_shapes(res, folder / f"{stem}.png", f"{model.name}: modes at {w:.6g} rad/s")
         if (folder / f"{stem}.png").exists():
@@ -368,10 +369,12 @@ def show_eigen(model, s: EigenSettings, out: Output, folder: Path, console) -> N
     console.print(table)
     if res.rigid_body_modes:
         console.print(f"rigid-body modes at 0: {res.rigid_body_modes}")
+    for msg in res.warnings:
+        console.print(f"[yellow]warning:[/] {msg}", highlight=False, soft_wrap=True)
     console.print(f"reports: {folder}/" + ", ".join(out.files))
 
 
-CRITICAL_NOTE = "undamped: bearing and seal damping ignored (stiffness, including cross-coupling, kept)"
+CRITICAL_NOTE = "undamped: bearing and seal damping and cross-coupled stiffness ignored (direct stiffness kept)"
 
 
 def write_critical(model, s: CriticalSettings, folder: Path) -> Output:
@@ -387,7 +390,8 @@ def write_critical(model, s: CriticalSettings, folder: Path) -> Output:
     rows = tables.critical_rows(res)
     writers.write_csv(folder / f"{stem}.csv", tables.CRITICAL_COLUMNS, rows)
     settings = {"max_speed_rad_s": res.max_speed, "sync_rotor": res.sync_rotor,
-                "rotor_ratios": {r.name: r.ratio for r in model.rotors}, "damping": "ignored"}
+                "rotor_ratios": {r.name: r.ratio for r in model.rotors}, "damping": "ignored",
+                "cross_coupled_stiffness": "ignored"}
     if s.case is not None:
         settings["case"] = s.case
     writers.write_json(folder / f"{stem}.json", "critical", model, settings,
@@ -406,6 +410,10 @@ def show_critical(model, s: CriticalSettings, out: Output, folder: Path, console
         table.add_row(str(r["index"]), f"{r['speed_rad_s']:.8g}", f"{r['speed_rpm']:.8g}", r["whirl"])
     console.print(table)
     console.print(f"[dim]{CRITICAL_NOTE}; up to {res.max_speed:.6g} rad/s[/]")
+    if not out.rows:
+        console.print(f"[yellow]no critical speed up to {res.max_speed:.6g} rad/s[/]")
+    for w in res.warnings:
+        console.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)
     console.print(f"reports: {folder}/" + ", ".join(out.files))
 
 

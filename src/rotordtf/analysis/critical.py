@@ -8,9 +8,11 @@ of ``Ω ↦ det M(j r Ω, Ω)`` are found in the complex Ω-plane box
     h ≤ Re Ω ≤ Ω_max,   |Im Ω| ≤ 0.1 Ω_max,    h = 1e-6 Ω_max,
 
 by the same verified contour solver as the eigenvalues; the real ones are
-the critical speeds.  Bearing damping is dropped (stiffness kept, including
-cross-coupling).  Each is labelled by the whirl of its mode shape relative to
-the synchronising rotor's spin, never by the sign of ``s``.
+the critical speeds.  The undamped model drops bearing damping and the
+cross-coupled stiffness (direct stiffness, mass and gyroscopics kept: the
+classic undamped critical speed analysis; a warning names the bearings).
+Each is labelled by the whirl of its mode shape relative to the
+synchronising rotor's spin, never by the sign of ``s``.
 """
 
 from __future__ import annotations
@@ -78,27 +80,32 @@ def _from_estimates(fn: SyncFunction, box: nep.Box) -> list[nep.Zero] | None:
     if the exact count of ``box`` agrees; None (use the contour solver) otherwise."""
     est, x0 = guess.sync_estimates(fn.system, fn.ratio)
     sel = (est.real >= 0.5 * box.x0) & (est.real <= 1.05 * box.x1) & (np.abs(est.imag) <= 1.05 * box.y1)
-    if not sel.any():
-        return None
-    z, _, ok = nep.newton_batch(fn, est[sel], x0[:, sel])
-    z = z[ok & np.isfinite(z)]
-    z = z[np.array([box.contains(complex(v)) for v in z], bool)]
-    zeros = []
-    for g in nep.cluster(z, 1e-8 * box.x1):
-        zc = complex(np.mean(z[g]))
-        if len(g) > 1:
-            r = 1e-6 * abs(zc)
-            if nep.circle_count(fn, zc, r, nep.circle_samples(fn, zc, r, 16)[2]) != len(g):
-                return None
-        zeros.append(nep.Zero(zc, len(g), np.empty((fn.n, 0))))
-    try:
-        if nep.ContourCounter(fn).count(box) != sum(zr.multiplicity for zr in zeros):
-            return None
-    except (nep.RootOnContour, nep.SearchFailed):
-        return None
-    for zr in zeros:
-        zr.vectors, zr.residual = nep.null_space(fn, zr.z, zr.multiplicity)
-    return sorted(zeros, key=lambda zr: zr.z.real)
+    zeros = nep.from_estimates(fn, box, est[sel], x0[:, sel], 1e-8 * box.x1)
+    return None if zeros is None else sorted(zeros, key=lambda zr: zr.z.real)
+
+
+def result(found, name: str, w: float, system: System, warnings: list[str]) -> CriticalResult:
+    """A CriticalResult from real zeros ``found`` as (zero, its system) pairs."""
+    speeds, words, inds, shapes = [], [], [], []
+    for zr, sysm in found:
+        # s = j r Ω: forward is the sync rotor's spin sense (classify's sense +1)
+        vecs, ws, ins = classify(sysm, zr, 1.0)
+        for vec, word, ind in zip(vecs, ws, ins):
+            speeds.append(zr.z.real)
+            words.append(word)
+            inds.append(ind)
+            shapes.append(vec)
+    order = np.argsort(speeds, kind="stable")
+    return CriticalResult(
+        speeds=np.array(speeds)[order] if speeds else np.empty(0),
+        whirl=[words[i] for i in order],
+        whirl_indicator=np.array(inds)[order] if inds else np.empty(0),
+        shapes=np.array(shapes)[order] if shapes else np.empty((0, len(system.keep))),
+        sync_rotor=name,
+        max_speed=w,
+        system=system,
+        warnings=warnings,
+    )
 
 
 def critical_speeds(model, max_speed: float | None = None, sync_rotor: str | None = None,
@@ -127,26 +134,20 @@ def critical_speeds(model, max_speed: float | None = None, sync_rotor: str | Non
     zeros = _from_estimates(fn, _box(w))
     if zeros is None:
         zeros = nep.find_zeros(fn, _box(w))
-    speeds, words, inds, shapes, warnings = [], [], [], [], []
-    for zr in zeros:
-        if abs(zr.z.imag) > REAL_TOL * abs(zr.z):
-            continue
-        # s = j r Ω: the mode turns with the sync rotor's spin when indicator · sign(r) > 0,
-        # and forward is that rotor's spin sense
-        vecs, ws, ins = classify(system, zr, 1.0)
-        for vec, word, ind in zip(vecs, ws, ins):
-            speeds.append(zr.z.real)
-            words.append(word)
-            inds.append(ind)
-            shapes.append(vec)
-    order = np.argsort(speeds, kind="stable")
-    return CriticalResult(
-        speeds=np.array(speeds)[order],
-        whirl=[words[i] for i in order],
-        whirl_indicator=np.array(inds)[order] if inds else np.empty(0),
-        shapes=np.array(shapes)[order] if shapes else np.empty((0, len(system.keep))),
-        sync_rotor=name,
-        max_speed=w,
-        system=system,
-        warnings=warnings,
-    )
+    real = [(zr, system) for zr in zeros if abs(zr.z.imag) <= REAL_TOL * abs(zr.z)]
+    return result(real, name, w, system, cross_coupling_note(model))
+
+
+def cross_coupling_note(model) -> list[str]:
+    """A warning naming the bearings whose cross-coupled stiffness the undamped model drops."""
+    names = [b.id for b in [*model.bearings, *model.intershaft_bearings]
+             if b.kxy != 0 or b.kyx != 0 or (getattr(b, "table", None) is not None
+                                              and {"kxy", "kyx"} & set(_table_columns(b.table)))]
+    if not names:
+        return []
+    return [f"cross-coupled stiffness of {', '.join(names)} ignored (undamped critical speeds use "
+            "direct stiffness only; see campbell for its effect)"]
+
+
+def _table_columns(table) -> list[str]:
+    return [n for n in ("kxy", "kyx") if getattr(table, n, None) is not None]

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..dtf.system import System, table_breaks, table_outside
 from . import nep
-from .critical import DEFAULT_COUNT, REAL_TOL, CriticalResult
+from .critical import DEFAULT_COUNT, REAL_TOL, CriticalResult, cross_coupling_note, result
 from .eigen import classify, first_estimate
 from .functions import SyncFunction
 
@@ -61,27 +61,10 @@ def critical_speeds_tabulated(model, max_speed: float | None = None, sync_rotor:
     else:
         w = float(max_speed)
         found, system = _search(model, w, ratio)
-    speeds, words, inds, shapes, warnings = [], [], [], [], []
-    for zr, sysm in found:
-        vecs, ws, ins = classify(sysm, zr, 1.0)
-        for vec, word, ind in zip(vecs, ws, ins):
-            speeds.append(zr.z.real)
-            words.append(word)
-            inds.append(ind)
-            shapes.append(vec)
-    for s in speeds:
+    warnings = cross_coupling_note(model)
+    for s in sorted(zr.z.real for zr, _ in found):
         out = table_outside(model, s)
         if out:
             warnings.append(f"critical speed {s:.8g} rad/s is outside the table of {', '.join(out)} "
                             "(end values held)")
-    order = np.argsort(speeds, kind="stable")
-    return CriticalResult(
-        speeds=np.array(speeds)[order] if speeds else np.empty(0),
-        whirl=[words[i] for i in order],
-        whirl_indicator=np.array(inds)[order] if inds else np.empty(0),
-        shapes=np.array(shapes)[order] if shapes else np.empty((0, len(system.keep))),
-        sync_rotor=name,
-        max_speed=w,
-        system=system,
-        warnings=warnings,
-    )
+    return result(found, name, w, system, warnings)

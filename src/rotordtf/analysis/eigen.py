@@ -31,6 +31,8 @@ from . import guess, nep, whirl
 from .functions import EigenFunction
 
 DEFAULT_MODES = 10
+#: |Re λ| / |λ| below this is rounding (an undamped mode): reported as exactly 0
+ROUNDING = 1e-13
 
 
 @dataclass
@@ -61,12 +63,12 @@ class EigenResult:
     @property
     def damping_ratio(self) -> np.ndarray:
         """``ζ = -Re λ / |λ|``."""
-        return -self.eigenvalues.real / np.abs(self.eigenvalues)
+        return -self.eigenvalues.real / np.abs(self.eigenvalues) + 0.0  # + 0.0: no "-0"
 
     @property
     def log_dec(self) -> np.ndarray:
         """Logarithmic decrement ``δ = -2π Re λ / Im λ``."""
-        return -2 * np.pi * self.eigenvalues.real / self.eigenvalues.imag
+        return -2 * np.pi * self.eigenvalues.real / self.eigenvalues.imag + 0.0
 
 
 def user_nodes(system: System) -> list[str]:
@@ -189,29 +191,8 @@ def _from_estimates(fn: EigenFunction, box: nep.Box) -> list[nep.Zero] | None:
     if est is None:
         return None
     sel = (est.imag <= 1.05 * box.y1) & (est.imag >= 0.5 * box.y0) & (np.abs(est.real) <= 1.05 * box.x1)
-    if not sel.any():
-        return None
-    z, _, ok = nep.newton_batch(fn, est[sel], x0[:, sel])
-    z = z[ok & np.isfinite(z)]
-    inside = np.array([box.contains(complex(v)) for v in z], bool)
-    z = z[inside]
-    zeros = []
-    for g in nep.cluster(z, 1e-8 * max(box.y1, 1.0)):
-        zc = complex(np.mean(z[g]))
-        if len(g) > 1:
-            r = 1e-6 * abs(zc)
-            if nep.circle_count(fn, zc, r, nep.circle_samples(fn, zc, r, 16)[2]) != len(g):
-                return None
-        zeros.append(nep.Zero(zc, len(g), np.empty((fn.n, 0))))
-    try:
-        total = nep.ContourCounter(fn).count(box)
-    except (nep.RootOnContour, nep.SearchFailed):
-        return None
-    if total != sum(zr.multiplicity for zr in zeros):
-        return None
-    for zr in zeros:
-        zr.vectors, zr.residual = nep.null_space(fn, zr.z, zr.multiplicity)
-    return sorted(zeros, key=lambda zr: (zr.z.imag, zr.z.real))
+    zeros = nep.from_estimates(fn, box, est[sel], x0[:, sel], 1e-8 * max(box.y1, 1.0))
+    return None if zeros is None else sorted(zeros, key=lambda zr: (zr.z.imag, zr.z.real))
 
 
 def eigen(model, speed: float = 0.0, max_freq: float | None = None,
@@ -256,6 +237,7 @@ def _eigen(model, speed: float, max_freq: float | None, modes: int | None) -> Ei
     if modes is not None:
         order = order[:modes]
     n_unknowns = len(system.keep)
+    lam = [complex(0.0, z.imag) if abs(z.real) <= ROUNDING * abs(z) else z for z in lam]
     return EigenResult(
         speed=speed,
         eigenvalues=np.array([lam[i] for i in order], complex),

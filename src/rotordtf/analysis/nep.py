@@ -454,3 +454,39 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
                 done[k] = True
     ok = exact | (np.isfinite(z) & (last <= 1e-9 * np.maximum(np.abs(z), 1.0)))
     return z, x.T, ok
+
+
+def from_estimates(fn: MatrixFunction, box: Box, est: np.ndarray, x0: np.ndarray,
+                   tol: float) -> list[Zero] | None:
+    """The zeros in ``box`` from estimates and start vectors, or None if unverified.
+
+    Polishes every estimate by ``newton_batch``, groups coincident results
+    (within ``tol``), re-counts each multiple one on a small circle, and
+    accepts the set only if its size with multiplicities equals the
+    argument-principle count of ``box``; then the null vectors are computed.
+    None means: use ``find_zeros``.
+    """
+    if est.size == 0:
+        return None
+    z, _, ok = newton_batch(fn, est, x0)
+    z = z[ok & np.isfinite(z)]
+    z = z[np.array([box.contains(complex(v)) for v in z], bool)]
+    zeros = []
+    for g in cluster(z, tol):
+        zc = complex(np.mean(z[g]))
+        if len(g) > 1:
+            r = 1e-6 * abs(zc)
+            try:
+                if circle_count(fn, zc, r, circle_samples(fn, zc, r, 16)[2]) != len(g):
+                    return None
+            except (RootOnContour, SearchFailed):
+                return None
+        zeros.append(Zero(zc, len(g), np.empty((fn.n, 0))))
+    try:
+        if ContourCounter(fn).count(box) != sum(zr.multiplicity for zr in zeros):
+            return None
+    except (RootOnContour, SearchFailed):
+        return None
+    for zr in zeros:
+        zr.vectors, zr.residual = null_space(fn, zr.z, zr.multiplicity)
+    return zeros

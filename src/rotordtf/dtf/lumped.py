@@ -54,13 +54,21 @@ class LumpedPart:
         return k, c
 
     def value(self, s: np.ndarray, speed: np.ndarray, damped: bool = True) -> np.ndarray:
-        """``Z`` for arrays ``s`` (rad/s) and reference ``speed`` (rad/s): (nz, d, d)."""
+        """``Z`` for arrays ``s`` (rad/s) and reference ``speed`` (rad/s): (nz, d, d).
+
+        ``damped=False`` is the classic undamped model of critical-speed
+        analyses: damping and the cross-coupled stiffness (x–y terms) dropped,
+        direct stiffness, mass and gyroscopic terms kept.
+        """
         s = np.asarray(s, complex)[:, None, None]
         w = np.asarray(speed, complex)[:, None, None] * self.ratio
         if self.table is None:
             k, c = self.k, self.c
         else:
             k, c = self.coefficients_at(np.asarray(speed, complex).ravel())
+        if not damped:
+            d = np.arange(k.shape[-1]) % 4
+            k = k * (d[:, None] == d[None, :])  # u–u, v–v (and rotation) terms only
         z = k + s * s * self.m + s * w * self.g
         if damped:
             z = z + s * c

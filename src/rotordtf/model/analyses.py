@@ -121,7 +121,7 @@ class CampbellSettings(AnalysisSettings):
         None, description="track every mode up to this frequency, rad/s ('500 Hz'); default 1.2 x the top order line")
     orders: str = Field("1", description="excitation orders, comma-separated ('1,2,0.5')")
     sync_rotor: Optional[str] = Field(None, description="rotor whose speed the order lines follow (default: the first)")
-    undamped: bool = Field(False, description="diagram of the undamped system (bearing damping dropped)")
+    undamped: bool = Field(False, description="diagram of the undamped system (bearing damping and cross-coupled stiffness dropped)")
     plot: bool = Field(True, description="write campbell.png")
 
 

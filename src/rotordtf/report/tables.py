@@ -26,3 +26,31 @@ def eigen_rows(res) -> list[dict]:
 def critical_rows(res) -> list[dict]:
     return [{"index": k + 1, "speed_rad_s": w, "speed_rpm": w * RPM, "whirl": res.whirl[k],
              "whirl_indicator": res.whirl_indicator[k]} for k, w in enumerate(res.speeds)]
+
+
+SHAPE_COLUMNS = ["mode", "rotor", "z_m", "node", "u_re_m", "u_im_m", "v_re_m", "v_im_m", "major_m",
+                 "whirl_indicator"]
+
+
+def shape_rows(res, points_per_segment: int = 11) -> list[dict]:
+    """Exact mode shapes (normalised: largest nodal translation 1) at the nodes and
+    inside every segment, rotor by rotor, as rows."""
+    from ..analysis.eigen import shape_along
+    from ..analysis.harmonic import ellipse
+    from ..analysis.whirl import indicator
+
+    model = res.system.model
+    rows = []
+    for k in range(len(res.eigenvalues)):
+        for r, rotor in enumerate(model.rotors):
+            nodes = {round(n.z, 12): n.id for n in rotor.nodes}
+            z = np.unique(np.concatenate([np.linspace(min(nodes), max(nodes), points_per_segment * max(1, len(rotor.segments))),
+                                          np.array(sorted(nodes))]))
+            a = shape_along(res, k, r, z)
+            major = ellipse(a[:, 0], a[:, 2]).major
+            ind = indicator(a[:, 0], a[:, 2])
+            for i, zz in enumerate(z):
+                rows.append({"mode": k + 1, "rotor": rotor.name, "z_m": zz, "node": nodes.get(round(zz, 12), ""),
+                             "u_re_m": a[i, 0].real, "u_im_m": a[i, 0].imag, "v_re_m": a[i, 2].real,
+                             "v_im_m": a[i, 2].imag, "major_m": major[i], "whirl_indicator": ind[i]})
+    return rows
