@@ -11,6 +11,10 @@ from .plots import plt, save
 STYLE = {"forward": "-", "backward": "--", "mixed": "-.", "line": ":"}
 
 
+#: log decrements above this (ζ ≈ 0.3) are "heavily damped": off the colour and panel scales
+DEC_CAP = 2.0
+
+
 def campbell_png(camp, path: Path, title: str) -> None:
     """Frequency vs speed (branches coloured by log decrement, order lines, intersections)
     and, below, the log decrement of every branch vs speed."""
@@ -19,7 +23,10 @@ def campbell_png(camp, path: Path, title: str) -> None:
     fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 8), sharex=True, layout="constrained",
                                   gridspec_kw={"height_ratios": [3, 1.4]})
     dec = np.concatenate([br.log_dec[br.present] for br in res.branches]) if res.branches else np.zeros(1)
-    vmax = max(float(np.nanmax(np.abs(dec))), 1e-6)
+    # colour scale over the lightly damped modes (heavily damped ones, log dec > 2,
+    # i.e. ζ > 0.3, saturate) so that the ones that matter stay readable
+    light = np.abs(dec[np.isfinite(dec) & (np.abs(dec) <= DEC_CAP)])
+    vmax = max(float(light.max()) if light.size else DEC_CAP, 1e-6)
     norm = plt.Normalize(-vmax, vmax)
     cmap = plt.get_cmap("coolwarm_r")
     for br in res.branches:
@@ -39,8 +46,14 @@ def campbell_png(camp, path: Path, title: str) -> None:
     ax.set_ylim(0, top)
     ax.set_ylabel("frequency (Hz)")
     ax.set_title(title, fontsize=10)
-    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label="log decrement")
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label="log decrement",
+                 extend="both" if np.nanmax(np.abs(dec)) > vmax else "neither")
     ax2.axhline(0, color="k", lw=0.6)
+    if np.nanmax(dec) > DEC_CAP:
+        lo = min(float(np.nanmin(dec)), 0.0)
+        ax2.set_ylim(lo - 0.1 * (DEC_CAP - lo), DEC_CAP)
+        ax2.text(0.01, 0.95, f"log dec > {DEC_CAP:g} (ζ > 0.3) off scale", transform=ax2.transAxes,
+                 fontsize=7, va="top")
     ons = camp.onset
     if ons.get("status") == "onset":
         for a in (ax, ax2):
