@@ -86,6 +86,10 @@ def orbits(res, path: Path, title: str) -> None:
     save(fig, path)
 
 
+#: a response component below this fraction of the largest is rounding noise (not drawn)
+NOISE = 1e-9
+
+
 def frf_plot(res, path: Path, title: str) -> None:
     """Amplitude (log) and phase of x, y and the forward/backward components vs frequency."""
     n = len(res.locations)
@@ -94,16 +98,26 @@ def frf_plot(res, path: Path, title: str) -> None:
     e = res.ellipse
     for j, loc in enumerate(res.locations):
         ax, axp = axes[0, j], axes[1, j]
-        for name, z, ls in (("x", e.x[:, j], "-"), ("y", e.y[:, j], "-"), ("forward", e.forward[:, j], "--"),
-                            ("backward", e.backward[:, j], ":")):
-            line, = ax.semilogy(res.freqs, np.abs(z), ls, lw=1, label=name)
-            axp.plot(res.freqs, np.degrees(np.angle(z)), ls, lw=0.8, color=line.get_color())
+        comps = (("x", e.x[:, j], "-"), ("y", e.y[:, j], "-"), ("forward", e.forward[:, j], "--"),
+                 ("backward", e.backward[:, j], ":"))
+        top = max(float(np.max(np.abs(z))) for _, z, _ in comps) or 1.0
+        for name, z, ls in comps:
+            amp = np.abs(z)
+            if amp.max() <= NOISE * top:  # identically zero up to rounding: nothing to draw
+                ax.plot([], [], ls, lw=1, label=f"{name} (0)")
+                continue
+            line, = ax.semilogy(res.freqs, amp, ls, lw=1, label=name)
+            phase = np.where(amp > NOISE * top, np.degrees(np.angle(z)), np.nan)
+            axp.plot(res.freqs, phase, ls, lw=0.8, color=line.get_color())
         for p in (p for p in res.peaks if p.location == loc.label):
             ax.axvline(p.speed, color="0.6", lw=0.5)
         ax.set_title(loc.label, fontsize=9)
         ax.set_ylabel("receptance (m/N)")
         axp.set_ylabel("phase (deg)")
         axp.set_xlabel("frequency ω (rad/s)")
+        sec = axp.secondary_xaxis("bottom", functions=(lambda w: w / (2 * np.pi), lambda f: 2 * np.pi * f))
+        sec.spines["bottom"].set_position(("outward", 30))
+        sec.set_xlabel("frequency (Hz)")
         axp.set_ylim(-180, 180)
         for a in (ax, axp):
             a.grid(True, which="both", lw=0.3)
