@@ -78,3 +78,17 @@ def test_batched_logdet_matches_dense_slogdet():
     sign, mag = np.linalg.slogdet(system.dense(s, 1000.0))
     np.testing.assert_allclose(got.real, mag, rtol=1e-12)
     np.testing.assert_allclose(np.exp(1j * got.imag), sign, atol=1e-10)
+
+
+def test_band_matvec_matches_dense():
+    from rotordtf.dtf import banded
+    from rotordtf.dtf.system import System
+    from rotordtf.model import load_model
+
+    system = System(load_model("models/paper/dual_rotor.yaml"), 3000.0, 1500.0)
+    ab = system.band(np.array([700j]), 1000.0)[0]
+    dense = banded.band_to_dense(ab, system.kl, system.ku)
+    x = np.random.default_rng(0).standard_normal((system.n, 3)) + 1j
+    np.testing.assert_allclose(banded.band_matvec(ab, system.kl, system.ku, x), dense @ x, rtol=1e-13, atol=1e-10)
+    np.testing.assert_allclose(banded.band_matvec(ab, system.kl, system.ku, x[:, 0]), dense @ x[:, 0],
+                               rtol=1e-13, atol=1e-10)

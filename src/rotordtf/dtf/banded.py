@@ -80,14 +80,25 @@ def band_to_dense(ab: np.ndarray, kl: int, ku: int) -> np.ndarray:
     return out
 
 
+_GATHER: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+
+def _gather(rows: int, n: int, kl: int, ku: int):
+    """Flat indices of the stored entries of a band matrix, their rows i and columns j."""
+    key = (rows, n, kl, ku)
+    if key not in _GATHER:
+        r, j = np.meshgrid(np.arange(rows), np.arange(n), indexing="ij")
+        i = r - kl - ku + j
+        ok = (i >= 0) & (i < n) & (r >= kl)
+        _GATHER[key] = ((r * n + j)[ok], i[ok], j[ok])
+    return _GATHER[key]
+
+
 def band_matvec(ab: np.ndarray, kl: int, ku: int, x: np.ndarray) -> np.ndarray:
     """``A @ x`` for one matrix in band storage; ``x`` a vector or n×k array."""
     n = ab.shape[-1]
-    x = np.asarray(x)
-    y = np.zeros(x.shape, np.result_type(ab, x))
-    for d in range(-ku, kl + 1):  # d = i - j
-        i = np.arange(max(0, d), min(n, n + d))
-        j = i - d
-        coef = ab[kl + ku + d, j]
-        y[i] += coef[:, None] * x[j] if x.ndim == 2 else coef * x[j]
-    return y
+    flat, i, j = _gather(ab.shape[0], n, kl, ku)
+    prod = ab.reshape(-1)[flat][:, None] * np.asarray(x).reshape(n, -1)[j]
+    y = np.zeros((n, prod.shape[1]), prod.dtype)
+    np.add.at(y, i, prod)
+    return y if np.ndim(x) == 2 else y[:, 0]

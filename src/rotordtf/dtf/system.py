@@ -331,8 +331,8 @@ class System:
         # sum duplicates of the s-dependent entries through a sparse aggregation matrix
         valid = var_lin >= 0
         uniq, inv = np.unique(var_lin[valid], return_inverse=True)
-        self._agg = scipy.sparse.csr_matrix(
-            (np.ones(len(inv)), (np.flatnonzero(valid), inv)), shape=(n_var, len(uniq)))
+        self._agg_t = scipy.sparse.csr_matrix(
+            (np.ones(len(inv)), (np.flatnonzero(valid), inv)), shape=(n_var, len(uniq))).T.tocsr()
         self._agg_target = uniq
         const = np.zeros(nb * self.n, complex)
         np.add.at(const, const_lin[const_lin >= 0], const_vals[const_lin >= 0])
@@ -348,13 +348,20 @@ class System:
         in one batch.
         """
         out = np.empty((len(self.spans), len(s), 8, 8), complex)
-        groups: dict[tuple, list[int]] = {}
-        for i, sp in enumerate(self.spans):
-            key = (sp.piece.sec, sp.length, sp.ratio) if sp.piece.kind == "uniform" else (i,)
-            groups.setdefault(key, []).append(i)
-        for idx in groups.values():
+        for idx in self._span_groups:
             out[idx] = self.spans[idx[0]].transfer(s, speed)[None]
         return out
+
+    @property
+    def _span_groups(self) -> list[list[int]]:
+        """Spans sharing one transfer matrix (uniform, same section, length and rotor)."""
+        if not hasattr(self, "_groups"):
+            groups: dict[tuple, list[int]] = {}
+            for i, sp in enumerate(self.spans):
+                key = (sp.piece.sec, sp.length, sp.ratio) if sp.piece.kind == "uniform" else (i,)
+                groups.setdefault(key, []).append(i)
+            self._groups = list(groups.values())
+        return self._groups
 
     def _values(self, s: np.ndarray, speed: np.ndarray) -> np.ndarray:
         """All s-dependent entries (physical units) in pattern order: (nz, nnz)."""
@@ -371,7 +378,7 @@ class System:
         s = np.atleast_1d(np.asarray(s, complex))
         speed = np.broadcast_to(np.asarray(speed, complex), s.shape)
         vals = self._values(s, speed) * self._entry_scale
-        agg = (self._agg.T @ vals.T).T
+        agg = (self._agg_t @ vals.T).T
         ab = np.broadcast_to(self._const, (len(s), self._const.size)).copy()
         ab[:, self._agg_target] += agg
         return ab.reshape(len(s), self.band_rows, self.n)
