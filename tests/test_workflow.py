@@ -236,3 +236,35 @@ def test_analyses_errors_are_located(tmp_path):
                      + "analyses:\n  - {type: eigen}\n  - {type: eigen}\n")
     res = cli("validate", model)
     assert res.exit_code == 2 and "distinct 'case' names" in res.output
+
+
+def test_every_subcommand_reads_its_analyses_entry(tmp_path):
+    """unbalance/campbell/map take their settings from the model file's entry too;
+    the command line overrides it; a setting given nowhere exits 2."""
+    from typer.testing import CliRunner
+
+    from rotordtf.cli import app
+
+    text = open("models/harmonic/dual_rotor_unbalance.yaml").read()
+    model = tmp_path / "m.yaml"
+    model.write_text(text + "\nanalyses:\n  - {type: unbalance, speeds: '600:800:11', at: z7, plot: false}\n"
+                            "  - {type: map, stiffness: '1e6:1e8:3', plot: false}\n")
+    cli = CliRunner()
+    res = cli.invoke(app, ["unbalance", str(model), "--out", str(tmp_path / "a")])
+    assert res.exit_code in (0, 1), res.output
+    import csv
+
+    rows = list(csv.DictReader(open(tmp_path / "a" / "unbalance.csv")))
+    assert {r["location"] for r in rows} == {"z7"} and not (tmp_path / "a" / "unbalance.png").exists()
+    assert {float(r["speed_rad_s"]) for r in rows} == {600.0 + 20 * k for k in range(11)}
+    res = cli.invoke(app, ["unbalance", str(model), "--speeds", "700:800:3", "--out", str(tmp_path / "b")])
+    rows = list(csv.DictReader(open(tmp_path / "b" / "unbalance.csv")))
+    assert {float(r["speed_rad_s"]) for r in rows} == {700.0, 750.0, 800.0}
+    assert {r["location"] for r in rows} == {"z7"}  # the rest still from the file
+    res = cli.invoke(app, ["map", str(model), "--out", str(tmp_path / "c")])
+    assert res.exit_code == 0, res.output
+    assert len((tmp_path / "c" / "map.csv").read_text().splitlines()) > 3
+    plain = tmp_path / "plain.yaml"
+    plain.write_text(text)
+    res = cli.invoke(app, ["campbell", str(plain)])
+    assert res.exit_code == 2 and "--speeds" in res.output

@@ -70,6 +70,17 @@ def out_dir(model_path: Path, out: Optional[Path]) -> Path:
     return folder
 
 
+def from_file(model, kind: str, **given):
+    """The subcommand's options, completed from the model file's ``analyses:`` entry of
+    type ``kind`` (options given on the command line win); exit 2 on bad settings."""
+    from .runner import SettingsError, file_options
+
+    try:
+        return file_options(model, kind, given)
+    except SettingsError as exc:
+        fail(exc.text(cli=True))
+
+
 def version_callback(value: bool):
     if value:
         typer.echo(f"rotordtf {__version__}")

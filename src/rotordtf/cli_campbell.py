@@ -10,7 +10,7 @@ import numpy as np
 import typer
 from rich.table import Table
 
-from .cli import RPM, _solve, console, err_console, fail, load, out_dir
+from .cli import RPM, _solve, console, err_console, fail, from_file, load, out_dir
 
 
 def _range(text: str, unit: str, name: str, log: bool = False) -> np.ndarray:
@@ -42,13 +42,13 @@ def _recorded(call):
 
 def campbell(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file (YAML)."),
-    speeds: str = typer.Option(..., "--speeds", help="Reference speeds START:STOP:N ('0:20000rpm:81')."),
+    speeds: Optional[str] = typer.Option(None, "--speeds", help="Reference speeds START:STOP:N ('0:20000rpm:81'); required here or in the model file's analyses: entry."),
     max_freq: Optional[str] = typer.Option(None, "--max-freq", help="Track every mode up to this frequency (rad/s or '500 Hz'). Default: 1.2 × the highest order line at the top speed."),
-    orders: str = typer.Option("1", "--orders", help="Excitation orders, comma-separated ('1,2,0.5')."),
+    orders: Optional[str] = typer.Option(None, "--orders", help="Excitation orders, comma-separated ('1,2,0.5'; default 1)."),
     sync_rotor: Optional[str] = typer.Option(None, "--sync-rotor", help="Rotor whose speed the order lines follow (default: the first)."),
-    undamped: bool = typer.Option(False, "--undamped", help="Diagram of the undamped system (bearing damping and cross-coupled stiffness dropped)."),
+    undamped: Optional[bool] = typer.Option(None, "--undamped/--damped", help="Diagram of the undamped system (bearing damping and cross-coupled stiffness dropped)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
-    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write campbell.png."),
+    plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write campbell.png (default: yes)."),
 ):
     """Campbell diagram: every mode below F tracked over the speeds (verified), stability, order lines."""
     from .analysis.campbell import MAC_MIN, MAX_DEPTH
@@ -56,6 +56,10 @@ def campbell(
     from .report import campbell_plots, campbell_tables, writers
 
     model = load(model_path)
+    o = from_file(model, "campbell", speeds=speeds, max_freq=max_freq, orders=orders, sync_rotor=sync_rotor,
+                  undamped=undamped, plot=plot)
+    speeds, max_freq, orders, sync_rotor, undamped, plot = (
+        o[k] for k in ("speeds", "max_freq", "orders", "sync_rotor", "undamped", "plot"))
     sp = _range(speeds, "rad/s", "--speeds")
     if len(sp) < 2:
         fail("--speeds: expected at least 2 speeds (START:STOP:N with N >= 2)")
@@ -112,12 +116,12 @@ MAP_COLUMNS = ["stiffness_n_m", "index", "speed_rad_s", "speed_rpm", "whirl"]
 
 def critical_map(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file (YAML)."),
-    stiffness: str = typer.Option(..., "--stiffness", help="Bearing stiffness START:STOP:N (log spaced; '1e5:1e10:31' or '1e3lbf/in:1e7lbf/in:25')."),
+    stiffness: Optional[str] = typer.Option(None, "--stiffness", help="Bearing stiffness START:STOP:N (log spaced; '1e5:1e10:31' or '1e3lbf/in:1e7lbf/in:25'); required here or in the model file's analyses: entry."),
     bearings: Optional[str] = typer.Option(None, "--bearings", help="Bearings to vary, comma-separated (default: every bearing to ground)."),
     max_speed: Optional[str] = typer.Option(None, "--max-speed", help="Critical speeds up to this speed (default: the first 4 of the stiffest case)."),
     sync_rotor: Optional[str] = typer.Option(None, "--sync-rotor", help="Rotor whose speed the excitation follows (default: the first)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
-    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write map.png (log–log)."),
+    plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write map.png (log–log; default: yes)."),
 ):
     """Undamped critical speed map: critical speeds vs the stiffness of all or named bearings."""
     from .analysis.cmap import critical_map as run
@@ -126,6 +130,10 @@ def critical_map(
     from .report import campbell_plots, writers
 
     model = load(model_path)
+    o = from_file(model, "map", stiffness=stiffness, bearings=bearings, max_speed=max_speed,
+                  sync_rotor=sync_rotor, plot=plot)
+    stiffness, bearings, max_speed, sync_rotor, plot = (
+        o[k] for k in ("stiffness", "bearings", "max_speed", "sync_rotor", "plot"))
     ks = _range(stiffness, "N/m", "--stiffness", log=True)
     if np.any(ks <= 0):
         fail("--stiffness: expected positive stiffnesses (the range is log spaced)")

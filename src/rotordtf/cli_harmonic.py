@@ -8,7 +8,7 @@ from typing import List, Optional
 import typer
 from rich.table import Table
 
-from .cli import console, err_console, fail, load, out_dir, quantity
+from .cli import console, err_console, fail, from_file, load, out_dir, quantity
 
 RPM = 60 / (2 * 3.141592653589793)
 
@@ -76,13 +76,13 @@ def _settings_loads(ubs) -> dict:
 
 def unbalance(
     model_path: Path = MODEL_ARG,
-    speeds: str = typer.Option(..., "--speeds", help="Reference speed range START:STOP:N (e.g. '0:20000rpm:201', 'Nlog')."),
-    log: bool = typer.Option(False, "--log", help="Logarithmic spacing of the speed range."),
+    speeds: Optional[str] = typer.Option(None, "--speeds", help="Reference speed range START:STOP:N (e.g. '0:20000rpm:201', 'Nlog'); required here or in the model file's analyses: entry."),
+    log: Optional[bool] = typer.Option(None, "--log/--linear", help="Logarithmic spacing of the speed range (default linear)."),
     at: Optional[str] = typer.Option(None, "--at", help=AT_HELP),
     unbalance_: Optional[List[str]] = typer.Option(None, "--unbalance", "-u", help=UB_HELP),
     moments_at: Optional[str] = typer.Option(None, "--moments-at", help="Comma-separated reference speeds for the bending moment/stress profiles (default: the peak speeds; 'none' to skip)."),
     out: Optional[Path] = OUT_OPT,
-    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the Bode PNG."),
+    plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write the Bode PNG (default: yes)."),
 ):
     """Unbalance response vs speed: orbit ellipse, whirl, refined peaks with AF and API 684 margins."""
     from .analysis import harmonic
@@ -91,6 +91,10 @@ def unbalance(
     from .report import writers
 
     model = load(model_path)
+    o = from_file(model, "unbalance", speeds=speeds, log=log, at=at, unbalance_=unbalance_,
+                  moments_at=moments_at, plot=plot)
+    speeds, log, at, unbalance_, moments_at, plot = (o[k] for k in ("speeds", "log", "at", "unbalance_",
+                                                                     "moments_at", "plot"))
     grid = _range(speeds, log, "--speeds", min_points=2)
     locs = _locations(model, at)
     ubs = _unbalances(model, unbalance_)
@@ -142,12 +146,12 @@ def unbalance(
 
 def orbit(
     model_path: Path = MODEL_ARG,
-    speed: str = typer.Option(..., "--speed", "-s", help="Reference speed: rad/s or a unit string ('10000 rpm')."),
+    speed: Optional[str] = typer.Option(None, "--speed", "-s", help="Reference speed: rad/s or a unit string ('10000 rpm'); required here or in the model file's analyses: entry."),
     at: Optional[str] = typer.Option(None, "--at", help=AT_HELP),
     unbalance_: Optional[List[str]] = typer.Option(None, "--unbalance", "-u", help=UB_HELP),
-    points: int = typer.Option(181, "--points", min=8, help="Points per period."),
+    points: Optional[int] = typer.Option(None, "--points", min=8, help="Points per period (default 181)."),
     out: Optional[Path] = OUT_OPT,
-    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the orbit PNG."),
+    plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write the orbit PNG (default: yes)."),
 ):
     """Orbits at one speed: ellipse, whirl and points over one period of each excitation."""
     from .analysis import harmonic
@@ -155,6 +159,8 @@ def orbit(
     from .report import writers
 
     model = load(model_path)
+    o = from_file(model, "orbit", speed=speed, at=at, unbalance_=unbalance_, points=points, plot=plot)
+    speed, at, unbalance_, points, plot = (o[k] for k in ("speed", "at", "unbalance_", "points", "plot"))
     w = quantity(speed, "rad/s", "--speed")
     locs = _locations(model, at)
     ubs, forces = _loads_or_fail(model, _unbalances(model, unbalance_))
@@ -188,14 +194,14 @@ def orbit(
 
 def frf(
     model_path: Path = MODEL_ARG,
-    freqs: str = typer.Option(..., "--freqs", help="Frequency range START:STOP:N (e.g. '1:500Hz:400', 'Nlog')."),
-    force: str = typer.Option(..., "--force", help="NODE:DIRECTION of the unit force; DIRECTION x, y, forward or backward (a unit force rotating with/against the spin)."),
+    freqs: Optional[str] = typer.Option(None, "--freqs", help="Frequency range START:STOP:N (e.g. '1:500Hz:400', 'Nlog'); required here or in the model file's analyses: entry."),
+    force: Optional[str] = typer.Option(None, "--force", help="NODE:DIRECTION of the unit force; DIRECTION x, y, forward or backward (a unit force rotating with/against the spin); required here or in the model file."),
     at: Optional[str] = typer.Option(None, "--at", help=AT_HELP),
     speed: Optional[str] = typer.Option(None, "--speed", "-s", help="Reference speed held fixed (default 0)."),
-    synchronous: bool = typer.Option(False, "--synchronous", help="Reference speed equal to the frequency."),
-    log: bool = typer.Option(False, "--log", help="Logarithmic spacing of the frequency range."),
+    synchronous: Optional[bool] = typer.Option(None, "--synchronous/--fixed-speed", help="Reference speed equal to the frequency (default: held fixed)."),
+    log: Optional[bool] = typer.Option(None, "--log/--linear", help="Logarithmic spacing of the frequency range (default linear)."),
     out: Optional[Path] = OUT_OPT,
-    plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the FRF PNG."),
+    plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write the FRF PNG (default: yes)."),
 ):
     """Receptance to a unit harmonic force: amplitude and phase of x, y, forward and backward components."""
     from .analysis import harmonic
@@ -203,6 +209,10 @@ def frf(
     from .report import writers
 
     model = load(model_path)
+    o = from_file(model, "frf", freqs=freqs, force=force, at=at, speed=speed, synchronous=synchronous,
+                  log=log, plot=plot)
+    freqs, force, at, speed, synchronous, log, plot = (o[k] for k in ("freqs", "force", "at", "speed",
+                                                                      "synchronous", "log", "plot"))
     grid = _range(freqs, log, "--freqs")
     if ":" not in force:
         fail(f"--force: expected NODE:DIRECTION (e.g. z7:x); found {force!r}")

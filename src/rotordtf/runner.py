@@ -21,6 +21,7 @@ Errors: `SettingsError` (bad settings for this model: exit 2), `RunError`
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import importlib
 import io
 import os
@@ -432,6 +433,32 @@ def _text(value) -> str | None:
     return str(value)
 
 
+_IN_RUNNER = contextvars.ContextVar("rotordtf_in_runner", default=False)
+
+
+def file_options(model, kind: str, given: dict[str, Any]) -> dict[str, Any]:
+    """A subcommand's options with the model file's ``analyses:`` entry of type ``kind``
+    filled in where an option was not given (None); raises SettingsError.
+
+    ``given`` maps the subcommand's parameter names to their values; the result
+    maps the same names to the values to use, as command-line text (what the
+    subcommand parses).  When the runner itself calls the subcommand (its
+    settings are already resolved, case included) the options pass unchanged.
+    """
+    if _IN_RUNNER.get():
+        return dict(given)
+    params = _COMMANDS[kind][2]
+    s = resolve_settings(model, kind, {params[p]: v for p, v in given.items() if p in params})
+    out = dict(given)
+    for param, name in params.items():
+        out[param] = _as_option(getattr(s, name))
+    return out
+
+
+def _as_option(value):
+    return value if isinstance(value, (bool, int, list)) and not isinstance(value, float) else _text(value)
+
+
 def via_command(module: str, function: str, params: dict[str, str]):
     """A ``write`` that calls the public subcommand function ``module.function``
     (it loads the model file and writes the reports into ``out``): ``params``
@@ -446,11 +473,7 @@ def via_command(module: str, function: str, params: dict[str, str]):
         if model.source is None:
             raise SettingsError(f"the '{s.type}' analysis needs the model file (the model has no source)")
         func = getattr(importlib.import_module(module), function)
-        kwargs = {}
-        for param, name in params.items():
-            value = getattr(s, name)
-            kwargs[param] = value if isinstance(value, (bool, int, list)) and not isinstance(value, float) \
-                else _text(value)
+        kwargs = {param: _as_option(getattr(s, name)) for param, name in params.items()}
         folder.mkdir(parents=True, exist_ok=True)
         # a case: written in a scratch folder, then renamed <type>-<case>*; else in place
         target = folder if s.case is None else Path(tempfile.mkdtemp(dir=folder, prefix=f".{s.stem()}."))
@@ -458,11 +481,14 @@ def via_command(module: str, function: str, params: dict[str, str]):
         err = io.StringIO()
         code = 0
         try:
+            token = _IN_RUNNER.set(True)
             with contextlib.redirect_stderr(err):
                 try:
                     func(model_path=Path(model.source), out=target, **kwargs)
                 except typer.Exit as exc:
                     code = exc.exit_code
+                finally:
+                    _IN_RUNNER.reset(token)
             message = " ".join(line.strip() for line in err.getvalue().splitlines()
                                if line.strip() and not line.strip().startswith("warning:"))
             message = message.removeprefix("error: ").strip()
