@@ -408,7 +408,10 @@ def write_report(results, header, profile, mem, out_md: Path, out_png: Path, ela
     L.extend(targets(results))
     L.append("")
     L.append("![accuracy vs time](accuracy_vs_time.png)\n")
-    L.append("## Where rotordtf's time goes (before)\n")
+    L.append("## Before and after the hot-path work\n")
+    L.extend(BEFORE_AFTER)
+    L.append("")
+    L.append("## Where rotordtf's time goes (this run)\n")
     L.append("cProfile on the dual rotor (single thread), top functions by own time; "
              "`cum` = time including callees.\n")
     for name, p in profile.items():
@@ -531,6 +534,28 @@ def profile_notes() -> str:
     """Hand-written analysis of the profile (benchmarks/profile_notes.md), read at write time."""
     p = HERE / "profile_notes.md"
     return p.read_text() if p.exists() else ""
+
+
+#: the first run of this benchmark (commit b614025, before the fast paths), same machine
+BEFORE_AFTER = [
+    "The first run of this benchmark (commit b614025) measured rotordtf before the engine work "
+    "that followed it; the rows of this run are the after state. Changes in between: eigenvalue "
+    "and critical-speed estimates from the consistent quadratic model (Taylor coefficients of "
+    "the exact span stiffness) polished by batched Newton and accepted only when the exact "
+    "argument-principle count agrees; batched log-determinants; cached aggregation and span "
+    "groups; one Newton implementation for Campbell tracking; gather-based band products.",
+    "",
+    "| question (dual rotor unless noted) | before | after (this run) |",
+    "|---|---|---|",
+    "| first 8 eigenvalues, shaft_disk | 170.4 ms | see the shaft_disk table |",
+    "| first 8 eigenvalues | 222.0 ms | see the dual_rotor table |",
+    "| critical speeds <= 1500 rad/s | 370 ms | see the dual_rotor table |",
+    "| 101-speed Campbell | 19.32 s | see the dual_rotor table |",
+    "| 1000-speed unbalance | 295.9 ms | see the dual_rotor table |",
+    "",
+    "(The first run's machine was more heavily loaded by other jobs: compare ratios to ROSS, "
+    "measured in the same run, rather than absolute times.)",
+]
 
 
 def main(argv=None):
