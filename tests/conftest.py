@@ -5,6 +5,27 @@ import pytest
 
 from rotordtf.model import loads_model
 
+#: a small valid model file (two segments, a disk, two bearings) for the model tests
+BASE_MODEL_YAML = """\
+name: base
+materials:
+  steel: {E: 200 GPa, rho: 7800}
+rotors:
+  - name: r
+    nodes:
+      - {id: a, z: 0}
+      - {id: b, z: 0.5}
+      - {id: c, z: 1.0}
+    segments:
+      - {id: s1, from: a, to: b, material: steel, d_outer: 0.05}
+      - {id: s2, from: b, to: c, material: steel, d_outer: 0.05}
+disks:
+  - {id: d1, node: b, m: 10, Id: 0.1, Ip: 0.2}
+bearings:
+  - {id: B1, node: a, kxx: 1e7, kyy: 1e7}
+  - {id: B2, node: c, kxx: 1e7, kyy: 1e7}
+"""
+
 STEEL = dict(E=2e11, rho=7800.0)
 SHAFT = dict(L=0.4, A=3.142e-4, I=7.854e-9)  # the shaft of method.md §8
 

@@ -20,25 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SHAFT_DISK = ROOT / "models" / "paper" / "shaft_disk.yaml"
 DUAL_ROTOR = ROOT / "models" / "paper" / "dual_rotor.yaml"
 
-BASE = textwrap.dedent("""\
-    name: base
-    materials:
-      steel: {E: 200 GPa, rho: 7800}
-    rotors:
-      - name: r
-        nodes:
-          - {id: a, z: 0}
-          - {id: b, z: 0.5}
-          - {id: c, z: 1.0}
-        segments:
-          - {id: s1, from: a, to: b, material: steel, d_outer: 0.05}
-          - {id: s2, from: b, to: c, material: steel, d_outer: 0.05}
-    disks:
-      - {id: d1, node: b, m: 10, Id: 0.1, Ip: 0.2}
-    bearings:
-      - {id: B1, node: a, kxx: 1e7, kyy: 1e7}
-      - {id: B2, node: c, kxx: 1e7, kyy: 1e7}
-    """)
+from conftest import BASE_MODEL_YAML as BASE  # noqa: E402
 
 
 def _write(tmp_path: Path, text: str, name: str = "m.yaml") -> Path:

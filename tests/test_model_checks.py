@@ -4,7 +4,6 @@ exact located message (FILE:LINE:COLUMN: PATH: message) and exit code 2 from
 
 from __future__ import annotations
 
-import textwrap
 
 import pytest
 from typer.testing import CliRunner
@@ -13,25 +12,7 @@ from rotordtf.cli import app
 
 runner = CliRunner()
 
-BASE = textwrap.dedent("""\
-    name: base
-    materials:
-      steel: {E: 200 GPa, rho: 7800}
-    rotors:
-      - name: r
-        nodes:
-          - {id: a, z: 0}
-          - {id: b, z: 0.5}
-          - {id: c, z: 1.0}
-        segments:
-          - {id: s1, from: a, to: b, material: steel, d_outer: 0.05}
-          - {id: s2, from: b, to: c, material: steel, d_outer: 0.05}
-    disks:
-      - {id: d1, node: b, m: 10, Id: 0.1, Ip: 0.2}
-    bearings:
-      - {id: B1, node: a, kxx: 1e7, kyy: 1e7}
-      - {id: B2, node: c, kxx: 1e7, kyy: 1e7}
-    """)
+from conftest import BASE_MODEL_YAML as BASE  # noqa: E402
 TWO = BASE.replace("disks:", """  - name: o
     nodes:
       - {id: p, z: 0.2}
