@@ -258,3 +258,16 @@ supports: [{node: a}, {node: b}]
         loads_model(text, source="m.yaml")
     assert "m.yaml:6:" in str(err.value) and "rotors[0].segments[0].material" in str(err.value)
     assert "found null" in str(err.value)
+
+
+def test_a_diameter_in_mm_given_as_a_bare_number_warns(tmp_path):
+    path = tmp_path / "m.yaml"
+    text = BASE.replace("d_outer: 0.05}\n      - {id: s2", "d_outer: 60}\n      - {id: s2")
+    assert text != BASE
+    path.write_text(text, encoding="utf-8")
+    res = validate(path)
+    assert res.exit_code == 0, res.output
+    assert "rotors[0].segments[0].d_outer: warning: d_outer = 60 m is larger than any machine shaft" in res.output
+    assert "did you mean '60 mm'?" in res.output
+    path.write_text(BASE, encoding="utf-8")
+    assert "warning" not in validate(path).output

@@ -19,6 +19,7 @@ from pydantic import BaseModel, ValidationError
 
 from .checks import check_model_data
 from .errors import Issue, ModelError, format_path
+from .plausible import plausibility
 from .include import Origins, resolve_includes
 from .schema import Model
 from .units import describe_value
@@ -76,7 +77,7 @@ def loads_model(text: str, source: str = "<string>") -> Model:
     if issues:
         raise ModelError(_render(issues, origins))
     model.source = source
-    model.warnings = _render(warnings, origins, prefix="warning: ")
+    model.warnings = _render(warnings + plausibility(model), origins, prefix="warning: ")
     model._included = origins.files
     return model
 
