@@ -165,21 +165,23 @@ def search_box(f: float) -> nep.Box:
 def _band_for(model, speed: float, max_s_speed: float, modes: int) -> tuple[float, System]:
     """A band holding about ``modes`` eigenvalues, and a System for it.
 
-    ``F`` grows ×4 from a low estimate until the quadratic model (``guess``)
-    — or, where it does not apply, the exact count — reaches ``modes + 1``;
-    ``F`` is then set midway between the ``modes``-th and the next estimate,
-    so the search does not solve for many roots above the ones asked for.
+    The quadratic model (``guess``) of a System built for a first band gives
+    estimates beyond that band too; the band is set midway between the
+    ``modes``-th and the next estimate, and the System rebuilt for it if it
+    grew (``F`` ×4 otherwise, at most a few times), so the search does not
+    solve for many roots above the ones asked for.
     """
     f = 2e3 * first_estimate(model)  # twice the lowest pinned–pinned shaft frequency
     for _ in range(40):
         system = System(model, 1.5 * f, max_s_speed)
         est = guess.estimates(system, speed)
-        if est is not None:
-            est = est[(est.imag <= f) & (np.abs(est.real) <= f)]
-            if len(est) > modes:
-                return 0.5 * (est[modes - 1].imag + est[modes].imag), system
-        elif nep.ContourCounter(EigenFunction(system, speed)).count(search_box(f)) > modes:
-            return f, system
+        est = est[np.abs(est.real) <= est.imag]
+        if len(est) > modes:
+            band = 0.5 * (est[modes - 1].imag + est[modes].imag)
+            if band <= f:
+                return band, system
+            f = 1.1 * band
+            continue
         f *= 4.0
     return f, system
 

@@ -83,31 +83,50 @@ def quadratic_model(system: System, speed: float):
     return k, c, m, basis
 
 
+def _quadratic_eig(k, c, m, vectors: bool):
+    """Eigenvalues (and the displacement part of the vectors) of ``K + s C + s² M``.
+
+    A standard eigenproblem of the companion matrix where ``M`` is well
+    conditioned (three times faster than QZ), the generalized one otherwise
+    (massless parts make ``M`` singular).
+    """
+    n = k.shape[0]
+    eye, zero = np.eye(n), np.zeros((n, n))
+    if np.linalg.cond(m) < 1e10:
+        mk, mc = np.linalg.solve(m, k), np.linalg.solve(m, c)
+        a = np.block([[zero, eye], [-mk, -mc]])
+        return np.linalg.eig(a) if vectors else (np.linalg.eigvals(a), None)
+    a = np.block([[zero, eye], [-k, -c]])
+    b = np.block([[eye, zero], [zero, m]])
+    return scipy.linalg.eig(a, b) if vectors else (scipy.linalg.eigvals(a, b), None)
+
+
 def estimates(system: System, speed: float, vectors: bool = False):
     """Eigenvalue estimates with ``Im > 0`` (rad/s), sorted by frequency, or None.
 
     With ``vectors``, also the matching start vectors for Newton on the exact
     system (``system.n`` × m, scaled unknowns; see :func:`bordered_vectors`).
+    Results are kept on the system (per speed), so asking twice costs nothing.
     """
-    model = quadratic_model(system, speed)
-    if model is None:
-        return (None, None) if vectors else None
-    k, c, m, basis = model
+    cache = system.__dict__.setdefault("_estimates", {})
+    if (speed, True) in cache:
+        lam, x0 = cache[(speed, True)]
+        return (lam, x0) if vectors else lam
+    if not vectors and (speed, False) in cache:
+        return cache[(speed, False)]
+    k, c, m, basis = quadratic_model(system, speed)
     n = k.shape[0]
-    eye, zero = np.eye(n), np.zeros((n, n))
-    a = np.block([[zero, eye], [-k, -c]])
-    b = np.block([[eye, zero], [zero, m]])
-    if not vectors:
-        lam = scipy.linalg.eigvals(a, b)
-        sel = np.isfinite(lam) & (lam.imag > 0)
-        lam = lam[sel]
-        return lam[np.argsort(lam.imag)]
-    lam, vec = scipy.linalg.eig(a, b)
+    lam, vec = _quadratic_eig(k, c, m, vectors)
     sel = np.isfinite(lam) & (lam.imag > 0)
-    lam, vec = lam[sel], vec[:n, sel]
-    order = np.argsort(lam.imag)
-    lam, vec = lam[order], vec[:, order]
-    return lam, bordered_vectors(system, speed, lam, basis @ vec)
+    order = np.argsort(lam[sel].imag)
+    lam = lam[sel][order]
+    if not vectors:
+        cache[(speed, False)] = lam
+        return lam
+    vec = vec[:n, sel][:, order]
+    out = (lam, bordered_vectors(system, speed, lam, basis @ vec))
+    cache[(speed, True)] = out
+    return out
 
 
 def bordered_vectors(system: System, speed: float, lam: np.ndarray, nodal: np.ndarray) -> np.ndarray:

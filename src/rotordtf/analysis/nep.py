@@ -463,24 +463,28 @@ def from_estimates(fn: MatrixFunction, box: Box, est: np.ndarray, x0: np.ndarray
     Polishes every estimate by ``newton_batch``, groups coincident results
     (within ``tol``), re-counts each multiple one on a small circle, and
     accepts the set only if its size with multiplicities equals the
-    argument-principle count of ``box``; then the null vectors are computed.
-    None means: use ``find_zeros``.
+    argument-principle count of ``box``.  A simple zero keeps Newton's vector;
+    a multiple one gets an orthonormal null basis.  None means: use
+    ``find_zeros``.
     """
     if est.size == 0:
         return None
-    z, _, ok = newton_batch(fn, est, x0)
-    z = z[ok & np.isfinite(z)]
-    z = z[np.array([box.contains(complex(v)) for v in z], bool)]
+    z, x, ok = newton_batch(fn, est, x0)
+    keep = ok & np.isfinite(z)
+    keep[keep] = [box.contains(complex(v)) for v in z[keep]]
+    z, x = z[keep], x[:, keep]
     zeros = []
     for g in cluster(z, tol):
         zc = complex(np.mean(z[g]))
-        if len(g) > 1:
-            r = 1e-6 * abs(zc)
-            try:
-                if circle_count(fn, zc, r, circle_samples(fn, zc, r, 16)[2]) != len(g):
-                    return None
-            except (RootOnContour, SearchFailed):
+        if len(g) == 1:  # a simple zero: Newton's converged vector is its null vector
+            zeros.append(Zero(zc, 1, x[:, g[0]:g[0] + 1] / np.linalg.norm(x[:, g[0]])))
+            continue
+        r = 1e-6 * abs(zc)
+        try:
+            if circle_count(fn, zc, r, circle_samples(fn, zc, r, 16)[2]) != len(g):
                 return None
+        except (RootOnContour, SearchFailed):
+            return None
         zeros.append(Zero(zc, len(g), np.empty((fn.n, 0))))
     try:
         if ContourCounter(fn).count(box) != sum(zr.multiplicity for zr in zeros):
@@ -488,5 +492,8 @@ def from_estimates(fn: MatrixFunction, box: Box, est: np.ndarray, x0: np.ndarray
     except (RootOnContour, SearchFailed):
         return None
     for zr in zeros:
-        zr.vectors, zr.residual = null_space(fn, zr.z, zr.multiplicity)
+        if zr.multiplicity > 1:
+            zr.vectors, zr.residual = null_space(fn, zr.z, zr.multiplicity)
+        else:
+            zr.residual = float(np.linalg.norm(fn.matvec(np.array([zr.z]), zr.vectors[:, 0])))
     return zeros
