@@ -23,7 +23,7 @@ from .rigid import RigidBody
 from .segment import Section
 
 #: default tolerance of the Magnus integrator on a span's transfer matrix
-TAPER_TOL = 1e-9
+TAPER_TOL = 1e-8
 
 
 @dataclass(frozen=True)
