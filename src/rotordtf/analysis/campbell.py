@@ -364,6 +364,7 @@ def intersections(res: CampbellResult, orders, rate: float = 1.0) -> list[dict]:
                     out.append({"order": float(order), "branch": br.id, "speed_rad_s": w, "speed_rpm": w * RPM,
                                 "freq_rad_s": lam.imag, "freq_hz": lam.imag / (2 * np.pi), "whirl": word,
                                 "log_dec": -2 * np.pi * lam.real / lam.imag,
+                                "damping_ratio": -lam.real / abs(lam),
                                 "system": "damped" if res.damped else "undamped"})
     out.sort(key=lambda r: (r["order"], r["speed_rad_s"]))
     return out

@@ -41,8 +41,16 @@ def campbell_png(camp, path: Path, title: str) -> None:
         ax.plot(sp, order * camp.order_rate * sp / (2 * np.pi), color="k", lw=0.8)
         ax.annotate(f"{order:g}×", (sp[-1], min(order * camp.order_rate * sp[-1] / (2 * np.pi), top)),
                     fontsize=8, ha="right", va="bottom")
+    heavy = False
     for r in camp.intersections:
-        ax.plot(r["speed_rad_s"], r["freq_hz"], "o", mfc="none", mec="k", ms=6, zorder=3)
+        if r["log_dec"] > DEC_CAP:  # a heavily damped mode: no resonance to speak of
+            heavy = True
+            ax.plot(r["speed_rad_s"], r["freq_hz"], "x", color="0.5", ms=5, zorder=3)
+        else:
+            ax.plot(r["speed_rad_s"], r["freq_hz"], "o", mfc="none", mec="k", ms=6, zorder=3)
+    if heavy:
+        ax.plot([], [], "x", color="0.5", label=f"crossing of a heavily damped mode (log dec > {DEC_CAP:g})")
+        ax.legend(fontsize=7, loc="upper left")
     ax.set_ylim(0, top)
     ax.set_ylabel("frequency (Hz)")
     ax.set_title(title, fontsize=10)
