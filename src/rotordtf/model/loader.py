@@ -86,7 +86,20 @@ def dump_model(model: Model) -> str:
     """YAML text (SI numbers, defaults left out) that loads back to an equal model."""
     data = model.model_dump(mode="python", by_alias=True, exclude_none=True, exclude_defaults=True)
     head = f"# rotordtf model '{model.name}' (all quantities SI)\n"
-    return head + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100)
+    return head + yaml.safe_dump(_ids_first(data), sort_keys=False, allow_unicode=True, width=100)
+
+
+_FIRST = ("type", "id", "name", "node", "inner", "outer", "from", "to")
+
+
+def _ids_first(x):
+    """The same data with identifying keys (id, node, …) first in every mapping."""
+    if isinstance(x, dict):
+        keys = [k for k in _FIRST if k in x] + [k for k in x if k not in _FIRST]
+        return {k: _ids_first(x[k]) for k in keys}
+    if isinstance(x, list):
+        return [_ids_first(v) for v in x]
+    return x
 
 
 # -- messages ----------------------------------------------------------------

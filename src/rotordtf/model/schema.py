@@ -60,12 +60,9 @@ class Rotor(_Base):
     segments: list[Segment] = Field(min_length=1, description="shaft spans joining the nodes")
 
 
-class Bearing(_Base):
-    """Linear bearing (or seal) from a node to ground; force on the shaft
-    = -[[kxx, kxy], [kyx, kyy]] [u, v] - [[cxx, cxy], [cyx, cyy]] [u', v']."""
+class _Coefficients(_Base):
+    """The eight linear coefficients shared by bearings and inter-shaft bearings."""
 
-    id: Ident = Field(description="bearing id, unique among bearings and intershaft bearings")
-    node: Ref = Field(description="node id")
     kxx: Stiffness = Field(0.0, description="direct stiffness, N/m")
     kxy: Stiffness = Field(0.0, description="cross-coupled stiffness, N/m")
     kyx: Stiffness = Field(0.0, description="cross-coupled stiffness, N/m")
@@ -74,33 +71,29 @@ class Bearing(_Base):
     cxy: Damping = Field(0.0, description="cross-coupled damping, N s/m")
     cyx: Damping = Field(0.0, description="cross-coupled damping, N s/m")
     cyy: Damping = Field(0.0, description="direct damping, N s/m")
-    table: BearingTable | None = Field(None, description="coefficients vs the supported rotor's speed |ratio| x speed (see bearing_table.py)")
 
     @model_validator(mode="after")
-    def _table_or_constants(self) -> "Bearing":
+    def _table_or_constants(self):
         return check_table_vs_constants(self)
 
 
-class InterShaftBearing(_Base):
+class Bearing(_Coefficients):
+    """Linear bearing (or seal) from a node to ground; force on the shaft
+    = -[[kxx, kxy], [kyx, kyy]] [u, v] - [[cxx, cxy], [cyx, cyy]] [u', v']."""
+
+    id: Ident = Field(description="bearing id, unique among bearings and intershaft bearings")
+    node: Ref = Field(description="node id")
+    table: BearingTable | None = Field(None, description="coefficients vs the supported rotor's speed |ratio| x speed (see bearing_table.py)")
+
+
+class InterShaftBearing(_Coefficients):
     """Linear bearing between two rotors; the force on the inner node is
     -Kb (a_inner - a_outer), the opposite on the outer node."""
 
     id: Ident = Field(description="bearing id, unique among bearings and intershaft bearings")
     inner: Ref = Field(description="node id on the inner rotor")
     outer: Ref = Field(description="node id on the outer rotor (another rotor)")
-    kxx: Stiffness = Field(0.0, description="direct stiffness, N/m")
-    kxy: Stiffness = Field(0.0, description="cross-coupled stiffness, N/m")
-    kyx: Stiffness = Field(0.0, description="cross-coupled stiffness, N/m")
-    kyy: Stiffness = Field(0.0, description="direct stiffness, N/m")
-    cxx: Damping = Field(0.0, description="direct damping, N s/m")
-    cxy: Damping = Field(0.0, description="cross-coupled damping, N s/m")
-    cyx: Damping = Field(0.0, description="cross-coupled damping, N s/m")
-    cyy: Damping = Field(0.0, description="direct damping, N s/m")
     table: BearingTable | None = Field(None, description="coefficients vs the relative speed |(r_inner - r_outer) x speed| of the two rotors")
-
-    @model_validator(mode="after")
-    def _table_or_constants(self) -> "InterShaftBearing":
-        return check_table_vs_constants(self)
 
 
 class Support(_Base):
