@@ -141,13 +141,9 @@ def critical_speeds(model, max_speed: float | None = None, sync_rotor: str | Non
 def cross_coupling_note(model) -> list[str]:
     """A warning naming the bearings whose cross-coupled stiffness the undamped model drops."""
     names = [b.id for b in [*model.bearings, *model.intershaft_bearings]
-             if b.kxy != 0 or b.kyx != 0 or (getattr(b, "table", None) is not None
-                                              and {"kxy", "kyx"} & set(_table_columns(b.table)))]
+             if b.kxy != 0 or b.kyx != 0
+             or any(getattr(b.table, n, None) is not None for n in ("kxy", "kyx"))]
     if not names:
         return []
     return [f"cross-coupled stiffness of {', '.join(names)} ignored (undamped critical speeds use "
             "direct stiffness only; see campbell for its effect)"]
-
-
-def _table_columns(table) -> list[str]:
-    return [n for n in ("kxy", "kyx") if getattr(table, n, None) is not None]

@@ -102,7 +102,7 @@ def _quadratic_eig(k, c, m, vectors: bool):
 
 
 def estimates(system: System, speed: float, vectors: bool = False):
-    """Eigenvalue estimates with ``Im > 0`` (rad/s), sorted by frequency, or None.
+    """Eigenvalue estimates with ``Im > 0`` (rad/s), sorted by frequency.
 
     With ``vectors``, also the matching start vectors for Newton on the exact
     system (``system.n`` × m, scaled unknowns; see :func:`bordered_vectors`).

@@ -351,20 +351,6 @@ def solve_box(fn: MatrixFunction, box: Box, count: int) -> list[Zero] | None:
     return zeros
 
 
-def merge(zeros: list[Zero], tol: float) -> list[Zero]:
-    """Merge zeros closer than ``tol`` (polishing can bring two estimates together)."""
-    out: list[Zero] = []
-    for zr in zeros:
-        for o in out:
-            if abs(o.z - zr.z) < tol:
-                o.multiplicity += zr.multiplicity
-                o.vectors = np.linalg.qr(np.hstack([o.vectors, zr.vectors]))[0][:, :o.multiplicity]
-                break
-        else:
-            out.append(zr)
-    return out
-
-
 def find_zeros(fn: MatrixFunction, box: Box, per_box: int = 4, max_boxes: int = 20000) -> list[Zero]:
     """All zeros of det M in ``box`` with multiplicities; their total equals the winding."""
     counter = ContourCounter(fn)
