@@ -160,7 +160,11 @@ def sync_estimates(system: System, ratio: float):
     ``K − Ω² (r² M − j r G) = 0`` (``G`` the gyroscopic matrix per unit speed):
     a linear eigenproblem in ``Ω²``.  Returns the estimates sorted by ``Re Ω``
     and vectors for Newton on ``Ω ↦ M(j r Ω, Ω)`` (``system.n`` × m).
+    Kept on the system (per ratio), like :func:`estimates`.
     """
+    cache = system.__dict__.setdefault("_sync_estimates", {})
+    if ratio in cache:
+        return cache[ratio]
     k, c1, m, basis = quadratic_model(system, 1.0)
     mu, vec = scipy.linalg.eig(k, ratio**2 * m - 1j * ratio * c1)
     ok = np.isfinite(mu)
@@ -171,4 +175,5 @@ def sync_estimates(system: System, ratio: float):
     omega, vec = omega[near], vec[:, near]
     order = np.argsort(omega.real)
     omega, vec = omega[order], vec[:, order]
-    return omega, bordered_vectors(system, omega, 1j * ratio * omega, basis @ vec)
+    cache[ratio] = (omega, bordered_vectors(system, omega, 1j * ratio * omega, basis @ vec))
+    return cache[ratio]
