@@ -8,7 +8,7 @@ of ``arg det M`` around it.  The solver
 1. counts the zeros in the search rectangle from the phase of ``det M`` along
    its edges, sampled adaptively with the derivative of ``log det M`` at every
    sample: an interval is refined until the derivative predicts a change
-   below one unit and the trapezoid rule from the end derivatives matches
+   below two units and the trapezoid rule from the end derivatives matches
    the measured increment (so no turn of phase can hide between samples);
 2. bisects rectangles (never along a symmetry line) until each holds a few
    zeros, checking that the children's counts add up to the parent's;
@@ -32,8 +32,10 @@ from typing import Protocol
 
 import numpy as np
 
-PHASE_STEP = np.pi / 4
+PHASE_STEP = np.pi / 4  #: largest phase step between samples without derivative checks (circles)
+LINE_PHASE_STEP = np.pi / 2  #: the same on derivative-checked edge samples
 LOGMAG_STEP = 2.0
+SLOPE_STEP = 2.0  #: largest |d log det| predicted by the derivative across one interval
 
 
 class MatrixFunction(Protocol):
@@ -111,7 +113,7 @@ class _Line:
 def _needs_refinement(t, f, df):
     """Intervals whose increment of log det M is not resolved by the samples.
 
-    Refine where the derivative predicts a change above one unit, where the
+    Refine where the derivative predicts a change above two units, where the
     trapezoid prediction from the end derivatives disagrees with the measured
     increment (this catches a whole turn of phase between two samples), or
     where the phase or magnitude steps are large.
@@ -121,8 +123,8 @@ def _needs_refinement(t, f, df):
     meas = d.real + 1j * _wrap(d.imag)
     pred = 0.5 * (df[:-1] + df[1:]) * dt
     slope = np.maximum(np.abs(df[:-1]), np.abs(df[1:])) * dt
-    return ((slope > 1.0) | (np.abs(meas - pred) > 0.3)
-            | (np.abs(meas.imag) > PHASE_STEP) | (np.abs(meas.real) > LOGMAG_STEP))
+    return ((slope > SLOPE_STEP) | (np.abs(meas - pred) > 0.3)
+            | (np.abs(meas.imag) > LINE_PHASE_STEP) | (np.abs(meas.real) > LOGMAG_STEP))
 
 
 class ContourCounter:
