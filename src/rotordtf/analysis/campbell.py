@@ -16,11 +16,13 @@ the box of ``eigen``) is followed across a sweep of reference speeds:
    around it confirms the multiplicity (an exact crossing: both stay, each
    with its own vector from the eigenspace).  Otherwise the speed step is
    halved (up to ``MAX_DEPTH`` times), which resolves veering;
-4. at every speed of the sweep the argument principle counts the zeros in
-   ``B``; if the count differs from the branches inside ``B`` (a mode
-   entered from above F, or one was lost), the zeros are re-solved with
-   ``find_zeros`` and matched to the branches, unmatched ones starting new
-   branches.  So nothing is lost or gained silently.
+4. the argument principle counts the zeros in ``B`` at a subset of the
+   speeds; between two counted speeds ``certify.certified`` proves that no
+   untracked zero crossed an edge (else the interval is halved, down to
+   adjacent speeds, each counted).  If a count differs from the branches
+   inside ``B`` (a mode entered from above F, or one was lost), the zeros
+   are re-solved with ``find_zeros`` and matched to the branches, unmatched
+   ones starting new branches.  So nothing is lost or gained silently.
 
 Branches leaving ``B`` are followed a little beyond it (to 1.4 F) and
 reported only inside.  Stability and order-line intersections are refined
@@ -34,12 +36,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..dtf.system import System, table_outside
-from . import nep, whirl
+from . import certify, nep, whirl
 from .eigen import _uv, spin_sense
 from .functions import EigenFunction
 
 MAC_MIN = 0.8  #: smallest MAC between consecutive points of one branch
 MAX_DEPTH = 10  #: step halvings before a point is accepted with a warning
+MAX_STRIDE = 32  #: most grid speeds certified by one pair of box counts (certify.py)
 TRACK_LIMIT = 1.4  #: branches are followed up to |λ| = TRACK_LIMIT × F
 NEUTRAL = 1e-9  #: |Re λ| / |λ| below this is neutral (undamped), neither stable nor unstable
 RPM = 60 / (2 * np.pi)
@@ -107,8 +110,9 @@ class Tracker:
         red = sysm.reduced[node_dofs]
         self.node_mask = red[red >= 0]  # reduced indices of the nodal displacements
         self.sense = spin_sense(model)
-        self.stats = {"newton_solves": 0, "counts": 0, "full_solves": 0,
-                      "substeps": 0}
+        self.eps = certify.OMEGA_STEP * max(abs(max_speed), self.F)
+        self.stats = {"newton_solves": 0, "counts": 0, "full_solves": 0, "substeps": 0,
+                      "certified_intervals": 0, "evaluations": 0}
         self.warnings: list[str] = []
 
     def fn(self, speed: float) -> EigenFunction:
@@ -124,11 +128,6 @@ class Tracker:
         return z, xs.T, ok
 
     # ------------------------------------------------------- verified pieces
-    def count(self, speed: float) -> int:
-        """Zeros in the box at ``speed`` (argument principle)."""
-        self.stats["counts"] += 1
-        return nep.ContourCounter(self.fn(speed)).count(self.box)
-
     def full_solve(self, speed: float) -> list[tuple[complex, np.ndarray]]:
         """Every zero in the box, multiplicity expanded, multiple ones split by whirl."""
         self.stats["full_solves"] += 1
@@ -212,21 +211,32 @@ class Tracker:
             out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": [a["hist"][-1], (wb, complex(z[k]))]})
         return out
 
-    def verify(self, active: list[dict], speed: float, new_id) -> list[dict]:
-        """Count the box; on disagreement re-solve and match (new branches get ``new_id()``)."""
-        active = [a for a in active if self.trackable(a["lam"])]
-        n = -1
+    def edges(self, speed: float, grid: certify.EdgeSamples | None = None) -> certify.EdgeSamples:
+        """The box's edge samples and count at ``speed`` (``certify.sample``); an eigenvalue on
+        the top edge moves the box by a hair."""
         for attempt in range(4):
             try:
-                n = self.count(speed)
-                break
-            except nep.RootOnContour:  # an eigenvalue on the top edge: move it by a hair
+                self.stats["counts"] += 1
+                return certify.sample(self.system, self.box, speed, self.eps, grid, self.stats)
+            except nep.RootOnContour:
                 self._nudge(attempt)
-            except nep.SearchFailed:
-                break
-        inside = sum(self.in_box(a["lam"]) for a in active)
-        if n == inside:
-            return active
+        raise nep.SearchFailed(f"an eigenvalue stays on the edge of the search box at {speed:.8g} rad/s")
+
+    def certified(self, a: certify.EdgeSamples, b: certify.EdgeSamples, states, i: int, j: int) -> bool:
+        """Whether the branches tracked from grid index i to j are all the zeros of the box between."""
+        speeds = self.speeds
+        ids = {s["branch"] for s in states[i]} & {s["branch"] for s in states[j]}
+        tracked = []
+        for bid in ids:
+            values = {k: s["lam"] for k in range(max(0, i - 1), min(len(states), j + 2)) if states[k]
+                      for s in states[k] if s["branch"] == bid}
+            ra, rb = certify.rate(speeds, values, i), certify.rate(speeds, values, j)
+            if ra is not None and rb is not None:
+                tracked.append((values[i], ra, values[j], rb))
+        return certify.certified(self.system, a, b, tracked, self.eps)
+
+    def resolve(self, active: list[dict], speed: float, new_id) -> list[dict]:
+        """Re-solve the box at ``speed`` and match the zeros to ``active`` (new branches get ``new_id()``)."""
         for attempt in range(4):
             try:
                 zeros = self.full_solve(speed)
@@ -263,6 +273,7 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
     if speeds.ndim != 1 or len(speeds) < 1 or np.any(np.diff(speeds) <= 0):
         raise ValueError("speeds must be a strictly increasing list")
     tr = Tracker(model, max_freq, np.max(np.abs(speeds)), damped)
+    tr.speeds = speeds
     ns = len(speeds)
     store: dict[int, dict] = {}
     counter = iter(range(10**9))
@@ -273,13 +284,12 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
                     "ind": np.full(ns, np.nan), "mac": np.full(ns, np.nan)}
         return b
 
-    active = [{"branch": new_id(), "lam": z, "x": x, "hist": [(speeds[0], z), (speeds[0], z)]}
-              for z, x in tr.full_solve(speeds[0])]
-    for i, w in enumerate(speeds):
-        if i > 0:
-            active = tr.continue_to(active, speeds[i - 1], w)
-            active = tr.verify(active, w, new_id)
-        for a in active:
+    states: list[list[dict] | None] = [None] * ns
+    states[0] = [{"branch": new_id(), "lam": z, "x": x, "hist": [(speeds[0], z), (speeds[0], z)]}
+                 for z, x in tr.full_solve(speeds[0])]
+
+    def record(i):
+        for a in states[i]:
             if not tr.in_box(a["lam"]):
                 continue
             rec = store[a["branch"]]
@@ -288,6 +298,30 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
                 rec["mac"][i] = tr.shape_mac(rec["x"][i - 1], a["x"])
             rec["x"][i] = a["x"]
             rec["whirl"][i], rec["ind"][i] = tr.classify(a["lam"], a["x"])
+
+    record(0)
+    anchor, step = 0, 1
+    edges = tr.edges(speeds[0]) if ns > 1 else None
+    while anchor < ns - 1:
+        j = min(anchor + step, ns - 1)
+        for k in range(anchor + 1, j + 1):
+            if states[k] is None:
+                nxt = tr.continue_to(states[k - 1], speeds[k - 1], speeds[k])
+                states[k] = [a for a in nxt if tr.trackable(a["lam"])]
+        end = tr.edges(speeds[j], edges)
+        inside = sum(tr.in_box(a["lam"]) for a in states[j])
+        if end.count == inside and (j == anchor + 1 or tr.certified(edges, end, states, anchor, j)):
+            for k in range(anchor + 1, j + 1):
+                record(k)
+            tr.stats["certified_intervals"] += j > anchor + 1
+            anchor, edges, step = j, end, min(2 * step, MAX_STRIDE)
+        elif j > anchor + 1:  # split the interval (the states continued so far stay valid)
+            step = max(1, (j - anchor) // 2)
+        else:  # adjacent speeds and the count disagrees: re-solve, later states are void
+            states[j] = tr.resolve(states[j], speeds[j], new_id)
+            states[j + 1:] = [None] * (ns - j - 1)
+            record(j)
+            anchor, edges, step = j, end, 1
     # number the branches by first appearance, then by frequency
     keys = []
     for b, rec in store.items():
