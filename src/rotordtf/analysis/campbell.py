@@ -37,12 +37,13 @@ import numpy as np
 
 from ..dtf.system import System, table_outside
 from . import certify, nep, whirl
-from .eigen import _uv, spin_sense
+from .eigen import _from_estimates, _uv, spin_sense
 from .functions import EigenFunction
 
 MAC_MIN = 0.8  #: smallest MAC between consecutive points of one branch
 MAX_DEPTH = 10  #: step halvings before a point is accepted with a warning
-MAX_STRIDE = 32  #: most grid speeds certified by one pair of box counts (certify.py)
+MAX_STRIDE = 128  #: most grid speeds certified by one pair of box counts (certify.py)
+FIRST_STRIDE = 16  #: grid speeds the first certificate tries to cover
 TRACK_LIMIT = 1.4  #: branches are followed up to |λ| = TRACK_LIMIT × F
 NEUTRAL = 1e-9  #: |Re λ| / |λ| below this is neutral (undamped), neither stable nor unstable
 RPM = 60 / (2 * np.pi)
@@ -132,7 +133,8 @@ class Tracker:
         """Every zero in the box, multiplicity expanded, multiple ones split by whirl."""
         self.stats["full_solves"] += 1
         out = []
-        for zr in nep.find_zeros(self.fn(speed), self.box):
+        fn = self.fn(speed)
+        for zr in _from_estimates(fn, self.box) or nep.find_zeros(fn, self.box):
             vecs = zr.vectors
             if zr.multiplicity > 1:
                 u, v = _uv(self.system, self.system.unscale(vecs.T))
@@ -173,11 +175,8 @@ class Tracker:
         """The branches of ``active`` (at speed ``wa``) continued to speed ``wb``."""
         if not active:
             return []
-        pred = []
-        for a in active:
-            (w0, l0), (w1, l1) = a["hist"][-2], a["hist"][-1]
-            pred.append(l1 + (l1 - l0) * (wb - w1) / (w1 - w0) if w1 != w0 else l1)
-        z, x, ok = self.newton(wb, pred, np.array([a["x"] for a in active]))
+        pred = [_extrapolate(a["hist"], wb) for a in active]
+        z, x, ok = self.newton(wb, pred, np.array([_extrapolate_vector(a, wb) for a in active]))
         good = ok.copy()
         for k, a in enumerate(active):
             if good[k] and self.shape_mac(a["x"], x[k]) < MAC_MIN:
@@ -208,7 +207,8 @@ class Tracker:
         for k, a in enumerate(active):
             if not np.isfinite(z[k]):
                 continue
-            out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": [a["hist"][-1], (wb, complex(z[k]))]})
+            out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": a["hist"][-2:] + [(wb, complex(z[k]))],
+                        "xprev": (a["hist"][-1][0], a["x"])})
         return out
 
     def edges(self, speed: float, grid: certify.EdgeSamples | None = None) -> certify.EdgeSamples:
@@ -267,6 +267,34 @@ class Tracker:
         return matched + rest
 
 
+def _extrapolate(hist: list[tuple[float, complex]], w: float) -> complex:
+    """A branch's value at speed ``w`` from its last (speed, λ) points: the polynomial
+    through the distinct ones (up to a quadratic)."""
+    pts = list(dict(hist).items())[-3:]
+    out = 0j
+    for i, (wi, li) in enumerate(pts):
+        basis = 1.0
+        for j, (wj, _) in enumerate(pts):
+            if j != i:
+                basis *= (w - wj) / (wi - wj)
+        out += li * basis
+    return complex(out)
+
+
+def _extrapolate_vector(a: dict, w: float) -> np.ndarray:
+    """A branch's mode vector at speed ``w``: linear from its last two (phase-aligned), else the last."""
+    x = a["x"]
+    if "xprev" not in a:
+        return x
+    (w0, x0), w1 = a["xprev"], a["hist"][-1][0]
+    c = np.vdot(x0, x)
+    if w1 == w0 or c == 0:
+        return x
+    x0 = x0 * (c / abs(c))
+    p = x + (x - x0) * (w - w1) / (w1 - w0)
+    return p / np.linalg.norm(p)
+
+
 def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult:
     """Tracked branches of ``model`` over ``speeds`` (rad/s, increasing) below ``max_freq``."""
     speeds = np.asarray(speeds, float)
@@ -300,7 +328,7 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
             rec["whirl"][i], rec["ind"][i] = tr.classify(a["lam"], a["x"])
 
     record(0)
-    anchor, step = 0, 1
+    anchor, step = 0, FIRST_STRIDE
     edges = tr.edges(speeds[0]) if ns > 1 else None
     while anchor < ns - 1:
         j = min(anchor + step, ns - 1)

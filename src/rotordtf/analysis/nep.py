@@ -406,8 +406,14 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
     """``newton`` for many eigenpairs at once: one batched evaluation per iteration.
 
     ``zs`` (m,) estimates, ``xs`` (n, m) vectors.  Returns the polished
-    values, vectors (n, m) and a converged flag per pair (the last step below
-    1e-9 relative, or ``M`` exactly singular there).
+    values, vectors (n, m) and a converged flag per pair (stopped by the rule
+    below, the last step below 1e-9 relative, or ``M`` exactly singular
+    there).  ``M' x`` is a forward
+    difference with step ``1e-8 |z|`` (the zero Newton converges to does not
+    depend on it, only the rate).  A pair stops when its step is below
+    ``tol`` relative, or, once below ``1e5 tol``, when the error left after
+    it, estimated from quadratic convergence as ``step³ / previous step²``,
+    is.
     """
     z = np.array(zs, complex).copy()
     x = np.array(xs, complex).T.copy()  # rows: one vector per pair
@@ -416,20 +422,21 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
     last = np.full(len(z), np.inf)
     done = np.zeros(len(z), bool)
     exact = np.zeros(len(z), bool)
+    conv = np.zeros(len(z), bool)
     for _ in range(max_iter):
         act = np.flatnonzero(~done)
         if act.size == 0:
             break
         za = z[act]
-        h = 1e-6 * np.maximum(np.abs(za), 1e-8)
-        ab = fn.factors_band(np.concatenate([za, za + h, za - h]))
+        h = 1e-8 * np.maximum(np.abs(za), 1e-8)
+        ab = fn.factors_band(np.concatenate([za, za + h]))
         m = len(act)
         for q, k in enumerate(act):
             lu = fn.factor_band(ab[q])
             if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
                 done[k] = exact[k] = True  # exactly singular: the zero to machine precision
                 continue
-            u = lu.solve(fn.band_matvec(ab[m + q] - ab[2 * m + q], x[k]) / (2 * h[q]))
+            u = lu.solve(fn.band_matvec(ab[m + q] - ab[q], x[k]) / h[q])
             denom = np.vdot(w[k], u)
             if denom == 0 or not np.isfinite(denom):
                 done[k] = True
@@ -437,10 +444,12 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
             step = np.vdot(w[k], x[k]) / denom
             z[k] -= step
             x[k] = u / np.linalg.norm(u)
-            last[k] = abs(step)
-            if last[k] <= tol * max(abs(z[k]), 1.0):
-                done[k] = True
-    ok = exact | (np.isfinite(z) & (last <= 1e-9 * np.maximum(np.abs(z), 1.0)))
+            prev, last[k] = last[k], abs(step)
+            scale = tol * max(abs(z[k]), 1.0)
+            quadratic = np.isfinite(prev) and last[k] <= 1e-3 * prev and last[k] ** 3 <= scale * prev ** 2
+            if last[k] <= scale or (quadratic and last[k] <= 1e5 * scale):
+                done[k] = conv[k] = True
+    ok = exact | (np.isfinite(z) & (conv | (last <= 1e-9 * np.maximum(np.abs(z), 1.0))))
     return z, x.T, ok
 
 
