@@ -157,3 +157,31 @@ def test_cli_campbell_writes_csv_json_png(tmp_path):
     assert (tmp_path / "campbell.png").stat().st_size > 10000
     bad = runner.invoke(app, ["campbell", "models/paper/shaft_disk.yaml", "--speeds", "0:600", "--out", str(tmp_path)])
     assert bad.exit_code == 2
+
+
+def test_modes_band_holds_the_lowest_modes_at_every_speed():
+    model = load_model("models/paper/dual_rotor.yaml")
+    speeds = np.linspace(0, 1500, 31)
+    camp = campbell(model, speeds, modes=8)
+    lam = np.array([br.lam for br in camp.result.branches])
+    held = np.sum(np.isfinite(lam), axis=0)
+    assert np.all(held >= 8)
+    for i in (0, 15, 30):
+        got = np.sort(lam[np.isfinite(lam[:, i]), i].imag)[:8]
+        ref = eigen(model, speeds[i], modes=8).eigenvalues.imag
+        np.testing.assert_allclose(got, ref, rtol=1e-11)
+
+
+def test_cli_campbell_modes_option_sets_the_band(tmp_path):
+    res = runner.invoke(app, ["campbell", "models/paper/shaft_disk.yaml", "--speeds", "0:600:7", "--modes", "4",
+                              "--no-plot", "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    doc = json.load(open(tmp_path / "campbell.json"))
+    assert doc["settings"]["modes"] == 4
+    rows = list(csv.DictReader(open(tmp_path / "campbell.csv")))
+    per_speed = {}
+    for r in rows:
+        per_speed[r["speed_rad_s"]] = per_speed.get(r["speed_rad_s"], 0) + 1
+    assert len(per_speed) == 7 and min(per_speed.values()) >= 4
+    bad = runner.invoke(app, ["campbell", "models/paper/shaft_disk.yaml", "--speeds", "0:600:7", "--modes", "0"])
+    assert bad.exit_code == 2

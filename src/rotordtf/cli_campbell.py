@@ -44,6 +44,7 @@ def campbell(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file (YAML)."),
     speeds: Optional[str] = typer.Option(None, "--speeds", help="Reference speeds START:STOP:N ('0:20000rpm:81'); required here or in the model file's analyses: entry."),
     max_freq: Optional[str] = typer.Option(None, "--max-freq", help="Track every mode up to this frequency (rad/s or '500 Hz'). Default: 1.2 × the highest order line at the top speed."),
+    modes: Optional[int] = typer.Option(None, "--modes", min=1, help="Without --max-freq: a band holding the N lowest modes at every speed."),
     orders: Optional[str] = typer.Option(None, "--orders", help="Excitation orders, comma-separated ('1,2,0.5'; default 1)."),
     sync_rotor: Optional[str] = typer.Option(None, "--sync-rotor", help="Rotor whose speed the order lines follow (default: the first)."),
     undamped: Optional[bool] = typer.Option(None, "--undamped/--damped", help="Diagram of the undamped system (bearing damping and cross-coupled stiffness dropped)."),
@@ -56,10 +57,10 @@ def campbell(
     from .report import campbell_plots, campbell_tables, writers
 
     model = load(model_path)
-    o = from_file(model, "campbell", speeds=speeds, max_freq=max_freq, orders=orders, sync_rotor=sync_rotor,
-                  undamped=undamped, plot=plot)
-    speeds, max_freq, orders, sync_rotor, undamped, plot = (
-        o[k] for k in ("speeds", "max_freq", "orders", "sync_rotor", "undamped", "plot"))
+    o = from_file(model, "campbell", speeds=speeds, max_freq=max_freq, modes=modes, orders=orders,
+                  sync_rotor=sync_rotor, undamped=undamped, plot=plot)
+    speeds, max_freq, modes, orders, sync_rotor, undamped, plot = (
+        o[k] for k in ("speeds", "max_freq", "modes", "orders", "sync_rotor", "undamped", "plot"))
     sp = _range(speeds, "rad/s", "--speeds")
     if len(sp) < 2:
         fail("--speeds: expected at least 2 speeds (START:STOP:N with N >= 2)")
@@ -77,19 +78,20 @@ def campbell(
     if sync_rotor is not None and sync_rotor not in names:
         fail(f"--sync-rotor: unknown rotor '{sync_rotor}' (rotors: {', '.join(names)})")
     camp, caught = _recorded(lambda: run(model, sp, max_freq=f, orders=ords, sync_rotor=sync_rotor,
-                                         undamped=undamped))
+                                         undamped=undamped, modes=modes))
     res = camp.result
     warns = list(dict.fromkeys(res.warnings + caught))
     folder = out_dir(model_path, out)
     rows = campbell_tables.campbell_rows(res)
     writers.write_csv(folder / "campbell.csv", campbell_tables.CAMPBELL_COLUMNS, rows)
     settings = {"speeds_rad_s": {"start": sp[0], "stop": sp[-1], "points": len(sp)},
-                "max_freq_rad_s": res.max_freq, "orders": ords, "order_rotor": sync_rotor or names[0],
+                "max_freq_rad_s": res.max_freq, "modes": modes, "orders": ords, "order_rotor": sync_rotor or names[0],
                 "system": "damped" if res.damped else "undamped",
                 "search_region": {"imag_min_rad_s": 1e-6 * res.max_freq, "imag_max_rad_s": res.max_freq,
                                   "real_min_rad_s": -res.max_freq, "real_max_rad_s": res.max_freq},
                 "tracking": {"mac_min": MAC_MIN, "max_halvings": MAX_DEPTH, "verification": "argument-principle count of the search "
-                             "region at every speed; re-solved where it disagrees"}}
+                             "region at certified interval ends; between them no untracked eigenvalue crosses its edge "
+                             "(certify.py); re-solved where a count disagrees"}}
     results = {"branches": campbell_tables.branch_summary(res), "intersections": camp.intersections,
                "intersections_undamped": camp.intersections_undamped,
                "stability": {"onset": camp.onset, "crossings": camp.crossings},

@@ -207,7 +207,7 @@ class Tracker:
         for k, a in enumerate(active):
             if not np.isfinite(z[k]):
                 continue
-            out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": a["hist"][-2:] + [(wb, complex(z[k]))],
+            out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": a["hist"][-3:] + [(wb, complex(z[k]))],
                         "xprev": (a["hist"][-1][0], a["x"])})
         return out
 
@@ -269,8 +269,8 @@ class Tracker:
 
 def _extrapolate(hist: list[tuple[float, complex]], w: float) -> complex:
     """A branch's value at speed ``w`` from its last (speed, λ) points: the polynomial
-    through the distinct ones (up to a quadratic)."""
-    pts = list(dict(hist).items())[-3:]
+    through the distinct ones (up to a cubic)."""
+    pts = list(dict(hist).items())[-4:]
     out = 0j
     for i, (wi, li) in enumerate(pts):
         basis = 1.0
@@ -330,13 +330,16 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
     record(0)
     anchor, step = 0, FIRST_STRIDE
     edges = tr.edges(speeds[0]) if ns > 1 else None
+    sampled = {0: edges}
     while anchor < ns - 1:
         j = min(anchor + step, ns - 1)
         for k in range(anchor + 1, j + 1):
             if states[k] is None:
                 nxt = tr.continue_to(states[k - 1], speeds[k - 1], speeds[k])
                 states[k] = [a for a in nxt if tr.trackable(a["lam"])]
-        end = tr.edges(speeds[j], edges)
+        end = sampled.get(j)
+        if end is None or end.box != tr.box:  # samples of det M do not depend on the tracking
+            end = sampled[j] = tr.edges(speeds[j], edges)
         inside = sum(tr.in_box(a["lam"]) for a in states[j])
         if end.count == inside and (j == anchor + 1 or tr.certified(edges, end, states, anchor, j)):
             for k in range(anchor + 1, j + 1):
@@ -443,6 +446,35 @@ def has_damping(model) -> bool:
     return False
 
 
+def modes_band(model, speeds, modes: int) -> float:
+    """A band F that holds the lowest ``modes`` modes: 1.2 × the highest ``modes``-th
+    frequency at the first and last speed, from the quadratic model's estimates
+    (``guess``; no exact solve).  ``track_modes`` checks the band on the result."""
+    from . import guess
+    from .eigen import _band_for
+
+    rmax = max(abs(r.ratio) for r in model.rotors)
+    top = []
+    for w in {float(speeds[0]), float(speeds[-1])}:
+        _, system = _band_for(model, w, rmax * abs(w), modes)
+        est = guess.estimates(system, w)
+        est = est[np.abs(est.real) <= est.imag]
+        top.append(est[min(modes, len(est)) - 1].imag)
+    return 1.2 * max(top)
+
+
+def track_modes(model, speeds, modes: int, damped: bool = True) -> CampbellResult:
+    """``track`` with the band of ``modes_band``, widened ×1.5 until every speed holds ``modes`` modes."""
+    f = modes_band(model, speeds, modes)
+    for _ in range(6):
+        res = track(model, speeds, f, damped)
+        held = np.sum([br.present for br in res.branches], axis=0) if res.branches else np.zeros(len(speeds))
+        if np.all(held >= modes):
+            return res
+        f *= 1.5
+    raise nep.SearchFailed(f"no band up to {f:.6g} rad/s holds {modes} modes at every speed")
+
+
 def default_max_freq(model, speeds, orders, rate: float) -> float:
     """1.2 × the highest order line at the top speed (every intersection of the
     sweep is then inside), or, for a sweep at rest, the band of ``eigen``'s 10 modes."""
@@ -469,9 +501,12 @@ class Campbell:
 
 
 def campbell(model, speeds, max_freq: float | None = None, orders=(1.0,), sync_rotor: str | None = None,
-             undamped: bool = False) -> Campbell:
+             undamped: bool = False, modes: int | None = None) -> Campbell:
     """Campbell diagram, stability and order-line intersections of ``model`` over ``speeds``.
 
+    Every mode below ``max_freq`` (rad/s) is tracked; without it, the band
+    holds the lowest ``modes`` modes at every speed if ``modes`` is given,
+    else 1.2 × the highest order line at the top speed (``default_max_freq``).
     The diagram is of the damped system unless ``undamped``; the
     intersections are given for it and, when the model has damping, also for
     the undamped system (whose 1× intersections are the undamped critical
@@ -483,18 +518,22 @@ def campbell(model, speeds, max_freq: float | None = None, orders=(1.0,), sync_r
 
     with warnings.catch_warnings():  # points outside a table are reported in the result instead
         warnings.simplefilter("ignore", TableWarning)
-        return _campbell(model, speeds, max_freq, orders, sync_rotor, undamped)
+        return _campbell(model, speeds, max_freq, orders, sync_rotor, undamped, modes)
 
 
-def _campbell(model, speeds, max_freq, orders, sync_rotor, undamped) -> Campbell:
+def _campbell(model, speeds, max_freq, orders, sync_rotor, undamped, modes) -> Campbell:
     from . import stability
 
     orders = [float(o) for o in orders]
     rate = order_rate(model, sync_rotor)
     speeds = np.asarray(speeds, float)
-    f = default_max_freq(model, speeds, orders or [1.0], rate) if max_freq is None else float(max_freq)
     damped = not undamped and has_damping(model)
-    res = track(model, speeds, f, damped=damped)
+    if max_freq is None and modes is not None:
+        res = track_modes(model, speeds, int(modes), damped=damped)
+        f = res.max_freq
+    else:
+        f = default_max_freq(model, speeds, orders or [1.0], rate) if max_freq is None else float(max_freq)
+        res = track(model, speeds, f, damped=damped)
     inter = intersections(res, orders, rate)
     und, inter_u = None, inter
     if damped:

@@ -408,12 +408,15 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
     ``zs`` (m,) estimates, ``xs`` (n, m) vectors.  Returns the polished
     values, vectors (n, m) and a converged flag per pair (stopped by the rule
     below, the last step below 1e-9 relative, or ``M`` exactly singular
-    there).  ``M' x`` is a forward
-    difference with step ``1e-8 |z|`` (the zero Newton converges to does not
-    depend on it, only the rate).  A pair stops when its step is below
-    ``tol`` relative, or, once below ``1e5 tol``, when the error left after
-    it, estimated from quadratic convergence as ``step³ / previous step²``,
-    is.
+    there).
+
+    ``M' x`` is a forward difference with step ``1e-8 |z|`` on the first
+    iteration and the secant through the last two iterates after it (one
+    evaluation of ``M`` per pair and iteration; the zero Newton converges to
+    does not depend on the derivative, only the rate).  A pair stops when
+    its step is below ``tol`` relative, or when the error left after it,
+    estimated as ``step² / previous step`` (exact for linear convergence,
+    pessimistic for faster), is.
     """
     z = np.array(zs, complex).copy()
     x = np.array(xs, complex).T.copy()  # rows: one vector per pair
@@ -423,20 +426,26 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
     done = np.zeros(len(z), bool)
     exact = np.zeros(len(z), bool)
     conv = np.zeros(len(z), bool)
+    before: dict[int, tuple[complex, np.ndarray]] = {}  # pair → (previous iterate, M there)
     for _ in range(max_iter):
         act = np.flatnonzero(~done)
         if act.size == 0:
             break
         za = z[act]
-        h = 1e-8 * np.maximum(np.abs(za), 1e-8)
-        ab = fn.factors_band(np.concatenate([za, za + h]))
+        near = 1e-9 * np.maximum(np.abs(za), 1.0)
+        fresh = [q for q, k in enumerate(act) if k not in before or abs(za[q] - before[k][0]) <= near[q]]
+        h = 1e-8 * np.maximum(np.abs(za[fresh]), 1e-8)
+        ab = fn.factors_band(np.concatenate([za, za[fresh] + h]))
         m = len(act)
+        diff = {q: (ab[m + r] - ab[q]) / h[r] for r, q in enumerate(fresh)}
         for q, k in enumerate(act):
             lu = fn.factor_band(ab[q])
             if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
                 done[k] = exact[k] = True  # exactly singular: the zero to machine precision
                 continue
-            u = lu.solve(fn.band_matvec(ab[m + q] - ab[q], x[k]) / h[q])
+            dm = diff[q] if q in diff else (ab[q] - before[k][1]) / (za[q] - before[k][0])
+            before[k] = (za[q], ab[q])
+            u = lu.solve(fn.band_matvec(dm, x[k]))
             denom = np.vdot(w[k], u)
             if denom == 0 or not np.isfinite(denom):
                 done[k] = True
@@ -446,8 +455,7 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
             x[k] = u / np.linalg.norm(u)
             prev, last[k] = last[k], abs(step)
             scale = tol * max(abs(z[k]), 1.0)
-            quadratic = np.isfinite(prev) and last[k] <= 1e-3 * prev and last[k] ** 3 <= scale * prev ** 2
-            if last[k] <= scale or (quadratic and last[k] <= 1e5 * scale):
+            if last[k] <= scale or (np.isfinite(prev) and last[k] <= 1e-3 * prev and last[k] ** 2 <= scale * prev):
                 done[k] = conv[k] = True
     ok = exact | (np.isfinite(z) & (conv | (last <= 1e-9 * np.maximum(np.abs(z), 1.0))))
     return z, x.T, ok

@@ -9,7 +9,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse
 from scipy.linalg import lapack
+
+#: largest order for which ``band_matvec`` expands to a dense matrix (faster than scattering)
+DENSE_MATVEC = 400
 
 
 class SingularMatrix(ArithmeticError):
@@ -81,6 +85,7 @@ def band_to_dense(ab: np.ndarray, kl: int, ku: int) -> np.ndarray:
 
 
 _GATHER: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+_DENSE: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
 
 
 def _gather(rows: int, n: int, kl: int, ku: int):
@@ -98,7 +103,15 @@ def band_matvec(ab: np.ndarray, kl: int, ku: int, x: np.ndarray) -> np.ndarray:
     """``A @ x`` for one matrix in band storage; ``x`` a vector or n×k array."""
     n = ab.shape[-1]
     flat, i, j = _gather(ab.shape[0], n, kl, ku)
-    prod = ab.reshape(-1)[flat][:, None] * np.asarray(x).reshape(n, -1)[j]
-    y = np.zeros((n, prod.shape[1]), prod.dtype)
-    np.add.at(y, i, prod)
-    return y if np.ndim(x) == 2 else y[:, 0]
+    if n <= DENSE_MATVEC:
+        key = (ab.shape[0], n, kl, ku)
+        if key not in _DENSE:  # entries in row-major order of the dense matrix (sorted writes)
+            lin = i * n + j
+            order = np.argsort(lin)
+            _DENSE[key] = (lin[order], flat[order])
+        lin, src = _DENSE[key]
+        a = np.zeros(n * n, ab.dtype)
+        a[lin] = ab.reshape(-1)[src]
+        return a.reshape(n, n) @ x
+    a = scipy.sparse.csr_matrix((ab.reshape(-1)[flat], (i, j)), shape=(n, n))
+    return a @ x

@@ -348,9 +348,30 @@ class System:
         in one batch.
         """
         out = np.empty((len(self.spans), len(s), 8, 8), complex)
+        uniform, factors = self._uniform_groups
+        if uniform:  # every uniform group in one batched exponential
+            a = np.stack([scaled_exponent(s, np.asarray(speed, complex) * sp.ratio, sp.piece.sec, sp.length)
+                          for sp in (self.spans[idx[0]] for idx in uniform)])
+            t = expm(a) * factors[:, None]
+            for k, idx in enumerate(uniform):
+                out[idx] = t[k][None]
         for idx in self._span_groups:
-            out[idx] = self.spans[idx[0]].transfer(s, speed)[None]
+            if idx not in uniform:
+                out[idx] = self.spans[idx[0]].transfer(s, speed)[None]
         return out
+
+    @property
+    def _uniform_groups(self) -> tuple[list[list[int]], np.ndarray]:
+        """The span groups of uniform, non-empty spans and their scaled→physical factors (g, 8, 8)."""
+        if not hasattr(self, "_uniform"):
+            uniform = [idx for idx in self._span_groups
+                       if self.spans[idx[0]].piece.kind == "uniform" and self.spans[idx[0]].length > 0]
+            factors = []
+            for idx in uniform:
+                sc = state_scale(self.spans[idx[0]].piece.sec, self.spans[idx[0]].length)
+                factors.append((1.0 / sc)[:, None] * sc[None, :])
+            self._uniform = (uniform, np.array(factors).reshape(len(uniform), 8, 8))
+        return self._uniform
 
     @property
     def _span_groups(self) -> list[list[int]]:

@@ -119,6 +119,8 @@ class CampbellSettings(AnalysisSettings):
     speeds: str = Field(description="reference speeds START:STOP:N ('0:20000rpm:81')")
     max_freq: Optional[PositiveAngularSpeed] = Field(
         None, description="track every mode up to this frequency, rad/s ('500 Hz'); default 1.2 x the top order line")
+    modes: Optional[int] = Field(
+        None, ge=1, description="without max_freq: a band holding the N lowest modes at every speed")
     orders: str = Field("1", description="excitation orders, comma-separated ('1,2,0.5')")
     sync_rotor: Optional[str] = Field(None, description="rotor whose speed the order lines follow (default: the first)")
     undamped: bool = Field(False, description="diagram of the undamped system (bearing damping and cross-coupled stiffness dropped)")
