@@ -21,25 +21,19 @@ def q_eigen(model, speed: float, count: int = 8) -> np.ndarray:
     return eigen(model, speed, modes=count).eigenvalues
 
 
-def campbell_band(model, speeds, count: int = 8) -> float:
-    """Search band F for ``count`` modes over the sweep: 1.2 x the highest of the
-    ``count``-th eigenfrequency at the first and last speed (two ``eigen`` calls)."""
-    top = [eigen(model, float(w), modes=count).eigenvalues[-1].imag for w in (speeds[0], speeds[-1])]
-    return 1.2 * max(top)
-
-
 def q_campbell(model, speeds, count: int = 8) -> np.ndarray:
     """(nspeeds, count) damped natural frequencies (the ``count`` lowest per speed).
 
-    With ``rotordtf.analysis.campbell``: ``track(model, speeds, F)`` (verified
-    branch continuation), F from :func:`campbell_band` (timed too).  Without it:
+    With ``rotordtf.analysis.campbell``: ``track_modes(model, speeds, count)``
+    (verified branch continuation in a band that holds ``count`` modes at
+    every speed, chosen from the quadratic model; all timed).  Without it:
     ``eigen`` per speed at its defaults.
     """
     speeds = np.asarray(speeds, float)
     if HAVE_CAMPBELL:
         from rotordtf.analysis import campbell
 
-        res = campbell.track(model, speeds, campbell_band(model, speeds, count))
+        res = campbell.track_modes(model, speeds, count)
         lam = np.array([br.lam for br in res.branches])  # (branches, speeds), NaN where absent
         im = np.where(np.isfinite(lam), lam.imag, np.inf)
         return np.sort(im, axis=0)[:count].T

@@ -165,10 +165,10 @@ def run_case(case: Case, R, meshes, repeats, budget, ross_budget, log):
                      repeats, budget)
     add("rotordtf engine" if D.HAVE_HARMONIC else "rotordtf", "-", "unbalance", t, k,
         sweep_err(*xy, ref["unbalance"].value), "System.band + banded LU per speed")
-    # Campbell: eigen per speed; one timed run (it is slow), warm from the eigen row
-    fr, t, k = timed(lambda: D.q_campbell(model, camp_speeds), 1, 0.0, warm=False)
+    # Campbell: as ROSS's below, no untimed run first (warm from the rows above), median of the repeats
+    fr, t, k = timed(lambda: D.q_campbell(model, camp_speeds), repeats, budget, warm=False)
     add("rotordtf", "-", "campbell", t, k, rel_err(fr[::10], ref["campbell"].value),
-        "analysis.campbell.track (F from 2 eigen calls)" if D.HAVE_CAMPBELL
+        "analysis.campbell.track_modes (band from the quadratic model)" if D.HAVE_CAMPBELL
         else "eigen() per speed (no analysis.campbell)")
 
     # ---------------- ROSS native, N el/seg

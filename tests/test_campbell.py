@@ -64,7 +64,7 @@ def test_certified_tracking_finds_every_eigenvalue_the_per_speed_solver_finds():
     speeds = np.linspace(0, 1000, 41)
     res = track(model, speeds, 1200.0)
     # the box was counted at a few speeds only; certificates cover the rest
-    assert res.stats["counts"] < len(speeds) / 3 and res.stats["certified_intervals"] >= 2
+    assert res.stats["counts"] < len(speeds) / 3 and res.stats["certified_intervals"] >= 1
     lam = np.array([br.lam for br in res.branches])
     for i, w in enumerate(speeds):
         got = np.sort_complex(lam[np.isfinite(lam[:, i]), i])

@@ -42,8 +42,6 @@ from .functions import EigenFunction
 
 MAC_MIN = 0.8  #: smallest MAC between consecutive points of one branch
 MAX_DEPTH = 10  #: step halvings before a point is accepted with a warning
-MAX_STRIDE = 128  #: most grid speeds certified by one pair of box counts (certify.py)
-FIRST_STRIDE = 16  #: grid speeds the first certificate tries to cover
 TRACK_LIMIT = 1.4  #: branches are followed up to |λ| = TRACK_LIMIT × F
 NEUTRAL = 1e-9  #: |Re λ| / |λ| below this is neutral (undamped), neither stable nor unstable
 RPM = 60 / (2 * np.pi)
@@ -328,7 +326,9 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
             rec["whirl"][i], rec["ind"][i] = tr.classify(a["lam"], a["x"])
 
     record(0)
-    anchor, step = 0, FIRST_STRIDE
+    # a certificate first tries the rest of the sweep, and is halved until it holds; the
+    # samples of det M at an interval's end are kept, so a failed try costs one count
+    anchor, step = 0, ns
     edges = tr.edges(speeds[0]) if ns > 1 else None
     sampled = {0: edges}
     while anchor < ns - 1:
@@ -345,7 +345,7 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
             for k in range(anchor + 1, j + 1):
                 record(k)
             tr.stats["certified_intervals"] += j > anchor + 1
-            anchor, edges, step = j, end, min(2 * step, MAX_STRIDE)
+            anchor, edges, step = j, end, ns
         elif j > anchor + 1:  # split the interval (the states continued so far stay valid)
             step = max(1, (j - anchor) // 2)
         else:  # adjacent speeds and the count disagrees: re-solve, later states are void

@@ -90,8 +90,9 @@ def shape_along(result: EigenResult, k: int, rotor: int, z: np.ndarray) -> np.nd
 def _uv(system: System, vec_full: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``u, v`` at every node of the assembly (the model's and the span junctions
     inside segments) of one vector (nodes,) or of rows (nodes, m)."""
-    ids = [nb.id for nb in system.nodes]
-    a = np.array([system.node_displacement(vec_full, nid) for nid in ids])  # (nodes, [m,] 4)
+    if "_node_dofs" not in system.__dict__:
+        system._node_dofs = np.array([system._dofs(b) for b in range(len(system.nodes))])  # (nodes, 4)
+    a = np.moveaxis(np.asarray(vec_full)[..., system._node_dofs], -2, 0)  # (nodes, [m,] 4)
     return a[..., 0], a[..., 2]
 
 

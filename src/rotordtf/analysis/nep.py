@@ -300,6 +300,10 @@ def null_space(fn: MatrixFunction, z: complex, dim: int, rng=None) -> tuple[np.n
 
 def cluster(values: np.ndarray, tol: float) -> list[list[int]]:
     """Group indices of values closer than ``tol`` (single linkage)."""
+    values = np.asarray(values)
+    close = np.abs(values[:, None] - values[None, :]) < tol
+    if np.count_nonzero(close) == len(values):  # only the diagonal: all apart (the usual case)
+        return [[i] for i in range(len(values))]
     groups: list[list[int]] = []
     for i, v in enumerate(values):
         for g in groups:
@@ -422,43 +426,64 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
     x = np.array(xs, complex).T.copy()  # rows: one vector per pair
     x /= np.linalg.norm(x, axis=1, keepdims=True)
     w = x.copy()
-    last = np.full(len(z), np.inf)
-    done = np.zeros(len(z), bool)
-    exact = np.zeros(len(z), bool)
-    conv = np.zeros(len(z), bool)
-    before: dict[int, tuple[complex, np.ndarray]] = {}  # pair → (previous iterate, M there)
+    npair = len(z)
+    last = np.full(npair, np.inf)
+    done = np.zeros(npair, bool)
+    exact = np.zeros(npair, bool)
+    conv = np.zeros(npair, bool)
+    before_z = np.full(npair, np.nan + 0j)  # previous iterate, and M there (band storage)
+    before_m: np.ndarray | None = None
     for _ in range(max_iter):
         act = np.flatnonzero(~done)
         if act.size == 0:
             break
         za = z[act]
-        near = 1e-9 * np.maximum(np.abs(za), 1.0)
-        fresh = [q for q, k in enumerate(act) if k not in before or abs(za[q] - before[k][0]) <= near[q]]
+        fresh = ~(np.abs(za - before_z[act]) > 1e-9 * np.maximum(np.abs(za), 1.0))  # NaN: no previous
         h = 1e-8 * np.maximum(np.abs(za[fresh]), 1e-8)
         ab = fn.factors_band(np.concatenate([za, za[fresh] + h]))
         m = len(act)
-        diff = {q: (ab[m + r] - ab[q]) / h[r] for r, q in enumerate(fresh)}
-        for q, k in enumerate(act):
-            lu = fn.factor_band(ab[q])
-            if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
-                done[k] = exact[k] = True  # exactly singular: the zero to machine precision
-                continue
-            dm = diff[q] if q in diff else (ab[q] - before[k][1]) / (za[q] - before[k][0])
-            before[k] = (za[q], ab[q])
-            u = lu.solve(fn.band_matvec(dm, x[k]))
-            denom = np.vdot(w[k], u)
-            if denom == 0 or not np.isfinite(denom):
-                done[k] = True
-                continue
-            step = np.vdot(w[k], x[k]) / denom
-            z[k] -= step
-            x[k] = u / np.linalg.norm(u)
-            prev, last[k] = last[k], abs(step)
-            scale = tol * max(abs(z[k]), 1.0)
-            if last[k] <= scale or (np.isfinite(prev) and last[k] <= 1e-3 * prev and last[k] ** 2 <= scale * prev):
-                done[k] = conv[k] = True
+        cur = ab[:m]
+        dm = np.empty_like(cur)
+        dm[fresh] = (ab[m:] - cur[fresh]) / h[:, None, None]
+        sec = ~fresh
+        if sec.any():
+            dm[sec] = (cur[sec] - before_m[act[sec]]) / (za[sec] - before_z[act[sec]])[:, None, None]
+        if before_m is None:
+            before_m = np.empty((npair,) + cur.shape[1:], cur.dtype)
+        before_m[act], before_z[act] = cur, za
+        rhs = fn.band_matvecs(dm, x[act])
+        u, singular = _solve_pairs(fn, cur, rhs)
+        exact[act[singular]] = done[act[singular]] = True  # exactly singular: the zero to machine precision
+        denom = np.einsum("ki,ki->k", w[act].conj(), u)
+        bad = ~singular & ((denom == 0) | ~np.isfinite(denom))
+        done[act[bad]] = True
+        go = ~singular & ~bad
+        k = act[go]
+        step = np.einsum("ki,ki->k", w[k].conj(), x[k]) / denom[go]
+        z[k] -= step
+        x[k] = u[go] / np.linalg.norm(u[go], axis=1, keepdims=True)
+        prev, last[k] = last[k], np.abs(step)
+        scale = tol * np.maximum(np.abs(z[k]), 1.0)
+        stop = (last[k] <= scale) | (np.isfinite(prev) & (last[k] <= 1e-3 * prev) & (last[k] ** 2 <= scale * prev))
+        done[k[stop]] = conv[k[stop]] = True
     ok = exact | (np.isfinite(z) & (conv | (last <= 1e-9 * np.maximum(np.abs(z), 1.0))))
     return z, x.T, ok
+
+
+def _solve_pairs(fn: MatrixFunction, abs_: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``M_k⁻¹ r_k`` for band storages ``abs_`` (m, rows, n) by banded LU (faster than a batched
+    dense solve at these sizes); and which ``M_k`` are exactly singular."""
+    m = len(abs_)
+    singular = np.zeros(m, bool)
+    u = np.empty_like(rhs)
+    for q in range(m):
+        lu = fn.factor_band(abs_[q])
+        if not np.all(np.isfinite(lu.diag)) or np.any(lu.diag == 0):
+            singular[q] = True
+            u[q] = 0
+            continue
+        u[q] = lu.solve(rhs[q])
+    return u, singular
 
 
 def from_estimates(fn: MatrixFunction, box: Box, est: np.ndarray, x0: np.ndarray,

@@ -99,19 +99,38 @@ def _gather(rows: int, n: int, kl: int, ku: int):
     return _GATHER[key]
 
 
+def _dense_index(rows: int, n: int, kl: int, ku: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row-major dense positions of the stored band entries and their flat band indices (sorted)."""
+    key = (rows, n, kl, ku)
+    if key not in _DENSE:
+        flat, i, j = _gather(rows, n, kl, ku)
+        lin = i * n + j
+        order = np.argsort(lin)
+        _DENSE[key] = (lin[order], flat[order])
+    return _DENSE[key]
+
+
+def band_expand(abs_: np.ndarray, kl: int, ku: int) -> np.ndarray:
+    """Dense matrices (m, n, n) of a stack of band storages (m, rows, n)."""
+    m, rows, n = abs_.shape
+    lin, src = _dense_index(rows, n, kl, ku)
+    a = np.zeros((m, n * n), abs_.dtype)
+    a[:, lin] = abs_.reshape(m, -1)[:, src]
+    return a.reshape(m, n, n)
+
+
 def band_matvec(ab: np.ndarray, kl: int, ku: int, x: np.ndarray) -> np.ndarray:
     """``A @ x`` for one matrix in band storage; ``x`` a vector or n×k array."""
     n = ab.shape[-1]
-    flat, i, j = _gather(ab.shape[0], n, kl, ku)
     if n <= DENSE_MATVEC:
-        key = (ab.shape[0], n, kl, ku)
-        if key not in _DENSE:  # entries in row-major order of the dense matrix (sorted writes)
-            lin = i * n + j
-            order = np.argsort(lin)
-            _DENSE[key] = (lin[order], flat[order])
-        lin, src = _DENSE[key]
-        a = np.zeros(n * n, ab.dtype)
-        a[lin] = ab.reshape(-1)[src]
-        return a.reshape(n, n) @ x
+        return band_expand(ab[None], kl, ku)[0] @ x
+    flat, i, j = _gather(ab.shape[0], n, kl, ku)
     a = scipy.sparse.csr_matrix((ab.reshape(-1)[flat], (i, j)), shape=(n, n))
     return a @ x
+
+
+def band_matvecs(abs_: np.ndarray, kl: int, ku: int, xs: np.ndarray) -> np.ndarray:
+    """``A_k @ x_k`` for a stack of band storages (m, rows, n) and vectors (m, n)."""
+    if abs_.shape[-1] <= DENSE_MATVEC:
+        return np.einsum("kij,kj->ki", band_expand(abs_, kl, ku), xs)
+    return np.array([band_matvec(a, kl, ku, x) for a, x in zip(abs_, xs)])

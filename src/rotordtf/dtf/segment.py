@@ -77,6 +77,34 @@ def scaled_exponent(s, spin, sec: Section, length: float, ei_ref: float | None =
     return a
 
 
+def uniform_exponents(s, speed, groups: np.ndarray) -> np.ndarray:
+    """``scaled_exponent`` of many uniform spans at once: shape ``(g,) + s.shape + (8, 8)``.
+
+    ``groups`` rows are ``[ρA ℓ⁴/EI, ρI ℓ²/EI, spin ratio]`` of each span
+    (its own EI, so ``flex = 1``); ``speed`` is the reference speed (rad/s).
+    """
+    s, speed = np.broadcast_arrays(np.asarray(s, complex), np.asarray(speed, complex))
+    ca, ci, ratio = (groups[:, k].reshape((-1,) + (1,) * s.ndim) for k in range(3))
+    s2 = s * s
+    p = ca * s2
+    q = ci * s2
+    g = 2.0 * ci * ratio * speed * s
+    a = np.zeros(p.shape + (8, 8), complex)
+    a[..., U, TY] = 1.0
+    a[..., TX, MX] = -1.0
+    a[..., V, TX] = -1.0
+    a[..., TY, MY] = -1.0
+    a[..., FX, U] = -p
+    a[..., FY, V] = -p
+    a[..., MX, TX] = -q
+    a[..., MX, TY] = -g
+    a[..., MX, FY] = 1.0
+    a[..., MY, TX] = g
+    a[..., MY, TY] = -q
+    a[..., MY, FX] = -1.0
+    return a
+
+
 def state_scale(sec: Section, length: float, ei_ref: float | None = None) -> np.ndarray:
     """Diagonal of S with x̃ = S x for a span of length ``length`` (EI ``ei_ref`` or the section's)."""
     ell, ei = length, (sec.ei if ei_ref is None else ei_ref)

@@ -37,7 +37,7 @@ from .expm import expm
 from .lumped import LumpedPart, SpeedTable, bearing, intershaft, thin_disk
 from .pieces import Piece, elements
 from .rigid import rigid_transfer
-from .segment import KAPPA, Section, pieces_needed, scaled_exponent, state_scale
+from .segment import KAPPA, Section, pieces_needed, scaled_exponent, state_scale, uniform_exponents
 from .taper import steps_for_tolerance, varying_transfer
 
 #: number of unknowns per node (u, θx, v, θy)
@@ -348,11 +348,9 @@ class System:
         in one batch.
         """
         out = np.empty((len(self.spans), len(s), 8, 8), complex)
-        uniform, factors = self._uniform_groups
+        uniform, factors, coefs = self._uniform_groups
         if uniform:  # every uniform group in one batched exponential
-            a = np.stack([scaled_exponent(s, np.asarray(speed, complex) * sp.ratio, sp.piece.sec, sp.length)
-                          for sp in (self.spans[idx[0]] for idx in uniform)])
-            t = expm(a) * factors[:, None]
+            t = expm(uniform_exponents(s, speed, coefs)) * factors[:, None]
             for k, idx in enumerate(uniform):
                 out[idx] = t[k][None]
         for idx in self._span_groups:
@@ -361,16 +359,21 @@ class System:
         return out
 
     @property
-    def _uniform_groups(self) -> tuple[list[list[int]], np.ndarray]:
-        """The span groups of uniform, non-empty spans and their scaled→physical factors (g, 8, 8)."""
+    def _uniform_groups(self) -> tuple[list[list[int]], np.ndarray, np.ndarray]:
+        """The span groups of uniform, non-empty spans, their scaled→physical factors (g, 8, 8)
+        and their exponent coefficients (g, 3) for ``uniform_exponents``."""
         if not hasattr(self, "_uniform"):
             uniform = [idx for idx in self._span_groups
                        if self.spans[idx[0]].piece.kind == "uniform" and self.spans[idx[0]].length > 0]
-            factors = []
+            factors, coefs = [], []
             for idx in uniform:
-                sc = state_scale(self.spans[idx[0]].piece.sec, self.spans[idx[0]].length)
+                sp = self.spans[idx[0]]
+                sec, ell = sp.piece.sec, sp.length
+                sc = state_scale(sec, ell)
                 factors.append((1.0 / sc)[:, None] * sc[None, :])
-            self._uniform = (uniform, np.array(factors).reshape(len(uniform), 8, 8))
+                coefs.append([sec.rho_a * ell**4 / sec.ei, sec.rho_i * ell**2 / sec.ei, sp.ratio])
+            self._uniform = (uniform, np.array(factors).reshape(len(uniform), 8, 8),
+                             np.array(coefs, float).reshape(len(uniform), 3))
         return self._uniform
 
     @property
@@ -391,8 +394,33 @@ class System:
         blocks = [t[:, :, :4, :4], t[:, :, :4, 4:], -t[:, :, 4:, :4], -t[:, :, 4:, 4:]]
         span_vals = np.stack(blocks, axis=1)  # (nspan, 4, nz, 4, 4)
         span_vals = np.moveaxis(span_vals, 2, 0).reshape(nz, -1)
-        parts = [p.value(s, speed, self.damped).reshape(nz, -1) for p in self.parts]
-        return np.concatenate([span_vals] + parts, axis=1)
+        return np.concatenate([span_vals, self._part_values(s, speed)], axis=1)
+
+    def _part_values(self, s: np.ndarray, speed: np.ndarray) -> np.ndarray:
+        """Entries of every lumped part in pattern order: (nz, entries).  Parts without a
+        table are one polynomial ``K + s C + s² M + s Ω G`` evaluated for all at once."""
+        if not hasattr(self, "_lumped"):
+            sizes = [p.k.size for p in self.parts]
+            offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
+            const = [i for i, p in enumerate(self.parts) if p.table is None]
+            idx = np.concatenate([np.arange(offsets[i], offsets[i + 1]) for i in const] or [np.empty(0, int)])
+
+            def flat(i, what):
+                p = self.parts[i]
+                k = p.k if self.damped else p.k * (np.arange(p.k.shape[-1])[:, None] % 4
+                                                   == np.arange(p.k.shape[-1])[None, :] % 4)
+                return {"k": k, "c": p.c if self.damped else 0 * p.c, "m": p.m, "g": p.g * p.ratio}[what].ravel()
+
+            coef = [np.concatenate([flat(i, w) for i in const] or [np.empty(0, complex)]) for w in "kcmg"]
+            tabled = [(i, offsets[i], offsets[i + 1]) for i, p in enumerate(self.parts) if p.table is not None]
+            self._lumped = (idx, coef, tabled, int(offsets[-1]))
+        idx, (k, c, m, g), tabled, total = self._lumped
+        out = np.empty((len(s), total), complex)
+        ss, ww = s[:, None], speed[:, None]
+        out[:, idx] = k + ss * (c + ss * m + ww * g)
+        for i, a, b in tabled:
+            out[:, a:b] = self.parts[i].value(s, speed, self.damped).reshape(len(s), -1)
+        return out
 
     def band(self, s, speed=0.0) -> np.ndarray:
         """Scaled ``M`` in LAPACK band storage for each (s, speed): (nz, rows, n)."""
