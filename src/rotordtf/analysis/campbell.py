@@ -118,7 +118,7 @@ class Tracker:
         return EigenFunction(self.system, speed)
 
     # ---------------------------------------------------------------- Newton
-    def newton(self, speed: float, z, x, tol: float = 1e-14, max_iter: int = 30):
+    def newton(self, speed: float, z, x, tol: float = 1e-13, max_iter: int = 30):
         """Batched Newton (``nep.newton_batch``) for every (z_k, x_k) at one speed: z, x (rows), ok."""
         z = np.array(z, complex)
         x = np.array(x, complex).reshape(len(z), -1)
@@ -446,21 +446,27 @@ def has_damping(model) -> bool:
     return False
 
 
+MODES_MARGIN = 1.2  #: band of ``modes_band`` over the highest wanted mode
+
+
 def modes_band(model, speeds, modes: int) -> float:
-    """A band F that holds the lowest ``modes`` modes: 1.2 × the highest ``modes``-th
-    frequency at the first and last speed, from the quadratic model's estimates
-    (``guess``; no exact solve).  ``track_modes`` checks the band on the result."""
+    """A band F that holds the lowest ``modes`` modes: ``MODES_MARGIN`` × the highest
+    ``modes``-th frequency at the first, middle and last speed, from the quadratic
+    model's estimates (``guess``; no exact solve).  ``track_modes`` checks the band
+    on the result."""
     from . import guess
     from .eigen import _band_for
 
+    speeds = np.asarray(speeds, float)
+    top_speed = float(np.max(np.abs(speeds)))
     rmax = max(abs(r.ratio) for r in model.rotors)
+    _, system = _band_for(model, top_speed, rmax * top_speed, modes)
     top = []
-    for w in {float(speeds[0]), float(speeds[-1])}:
-        _, system = _band_for(model, w, rmax * abs(w), modes)
+    for w in sorted({float(speeds[0]), float(speeds[len(speeds) // 2]), float(speeds[-1])}):
         est = guess.estimates(system, w)
         est = est[np.abs(est.real) <= est.imag]
         top.append(est[min(modes, len(est)) - 1].imag)
-    return 1.2 * max(top)
+    return MODES_MARGIN * max(top)
 
 
 def track_modes(model, speeds, modes: int, damped: bool = True) -> CampbellResult:

@@ -431,8 +431,10 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
     done = np.zeros(npair, bool)
     exact = np.zeros(npair, bool)
     conv = np.zeros(npair, bool)
-    before_z = np.full(npair, np.nan + 0j)  # previous iterate, and M there (band storage)
-    before_m: np.ndarray | None = None
+    # the previous iterate z_p of each pair and M(z_p) x for its current x: x = u/|u| with
+    # u = M(z_p)⁻¹ r, so M(z_p) x = r/|u| comes with the solve (no matrix is kept)
+    before_z = np.full(npair, np.nan + 0j)
+    before_mx = np.zeros_like(x)
     for _ in range(max_iter):
         act = np.flatnonzero(~done)
         if act.size == 0:
@@ -443,17 +445,16 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
         ab = fn.factors_band(np.concatenate([za, za[fresh] + h]))
         m = len(act)
         cur = ab[:m]
-        dm = np.empty_like(cur)
-        dm[fresh] = (ab[m:] - cur[fresh]) / h[:, None, None]
+        xa = x[act]
+        mx = np.einsum("kij,kj->ki", fn.band_dense(cur), xa)
+        rhs = np.empty_like(mx)
+        if fresh.any():
+            rhs[fresh] = (np.einsum("kij,kj->ki", fn.band_dense(ab[m:]), xa[fresh]) - mx[fresh]) / h[:, None]
         sec = ~fresh
-        if sec.any():
-            dm[sec] = (cur[sec] - before_m[act[sec]]) / (za[sec] - before_z[act[sec]])[:, None, None]
-        if before_m is None:
-            before_m = np.empty((npair,) + cur.shape[1:], cur.dtype)
-        before_m[act], before_z[act] = cur, za
-        rhs = fn.band_matvecs(dm, x[act])
+        rhs[sec] = (mx[sec] - before_mx[act[sec]]) / (za[sec] - before_z[act[sec]])[:, None]
         u, singular = _solve_pairs(fn, cur, rhs)
         exact[act[singular]] = done[act[singular]] = True  # exactly singular: the zero to machine precision
+        before_z[act] = za
         denom = np.einsum("ki,ki->k", w[act].conj(), u)
         bad = ~singular & ((denom == 0) | ~np.isfinite(denom))
         done[act[bad]] = True
@@ -461,7 +462,9 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
         k = act[go]
         step = np.einsum("ki,ki->k", w[k].conj(), x[k]) / denom[go]
         z[k] -= step
-        x[k] = u[go] / np.linalg.norm(u[go], axis=1, keepdims=True)
+        size = np.linalg.norm(u[go], axis=1, keepdims=True)
+        x[k] = u[go] / size
+        before_mx[k] = rhs[go] / size
         prev, last[k] = last[k], np.abs(step)
         scale = tol * np.maximum(np.abs(z[k]), 1.0)
         stop = (last[k] <= scale) | (np.isfinite(prev) & (last[k] <= 1e-3 * prev) & (last[k] ** 2 <= scale * prev))

@@ -127,10 +127,3 @@ def band_matvec(ab: np.ndarray, kl: int, ku: int, x: np.ndarray) -> np.ndarray:
     flat, i, j = _gather(ab.shape[0], n, kl, ku)
     a = scipy.sparse.csr_matrix((ab.reshape(-1)[flat], (i, j)), shape=(n, n))
     return a @ x
-
-
-def band_matvecs(abs_: np.ndarray, kl: int, ku: int, xs: np.ndarray) -> np.ndarray:
-    """``A_k @ x_k`` for a stack of band storages (m, rows, n) and vectors (m, n)."""
-    if abs_.shape[-1] <= DENSE_MATVEC:
-        return np.einsum("kij,kj->ki", band_expand(abs_, kl, ku), xs)
-    return np.array([band_matvec(a, kl, ku, x) for a, x in zip(abs_, xs)])
