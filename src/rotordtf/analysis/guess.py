@@ -57,7 +57,8 @@ def quadratic_model(system: System, speed: float):
 
     dof = lambda node: NDOF * node + np.arange(NDOF)  # noqa: E731
     constraints = []
-    for sp in system.spans:
+    transfers = system.span_transfers(s, sp_speed)  # (spans, POINTS, 8, 8), uniform groups batched
+    for sp, t in zip(system.spans, transfers):
         if sp.piece.kind == "rigid":
             body, link = sp.piece.body, _rigid_link(sp.length)
             centre = _rigid_link(sp.length / 2)
@@ -68,7 +69,7 @@ def quadratic_model(system: System, speed: float):
             row[:, dof(sp.start)] = -link
             constraints.append(row)
             continue
-        d = stiffness_from_transfer(sp.transfer(s, sp_speed))
+        d = stiffness_from_transfer(t)
         scatter(np.concatenate([dof(sp.start), dof(sp.end)]), _coefficients(d, w, radius))
     for part in system.parts:
         idx = np.concatenate([dof(system.node_index[nd]) for nd in part.nodes])
@@ -114,7 +115,10 @@ def estimates(system: System, speed: float, vectors: bool = False):
         return (lam, x0) if vectors else lam
     if not vectors and (speed, False) in cache:
         return cache[(speed, False)]
-    k, c, m, basis = quadratic_model(system, speed)
+    models = system.__dict__.setdefault("_quadratic_models", {})
+    if speed not in models:
+        models[speed] = quadratic_model(system, speed)
+    k, c, m, basis = models[speed]
     n = k.shape[0]
     lam, vec = _quadratic_eig(k, c, m, vectors)
     sel = np.isfinite(lam) & (lam.imag > 0)
