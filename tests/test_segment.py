@@ -66,6 +66,11 @@ def test_batched_expm_matches_scipy():
     ours = expm(a)
     ref = np.array([scipy.linalg.expm(m) for m in a])
     assert np.max(np.abs(ours - ref)) <= 1e-12 * np.max(np.abs(ref))
+    # a stack whose 1-norms are all below θ9 takes the Padé-9 branch; entry by entry as accurate
+    low = a[:3] * (2.0 / np.abs(a[:3]).sum(axis=-2).max())
+    assert np.abs(low).sum(axis=-2).max() <= 2.0979
+    ref = np.array([scipy.linalg.expm(m) for m in low])
+    assert np.max(np.abs(expm(low) - ref)) <= 4e-16 * np.max(np.abs(ref))
 
 
 def test_batched_logdet_matches_dense_slogdet():

@@ -14,6 +14,10 @@ _B = np.array([64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 118
                129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
                40840800.0, 960960.0, 16380.0, 182.0, 1.0])
 _THETA13 = 5.371920351148152
+#: Padé 9 where every 1-norm of the stack is below θ9 (Higham 2005): no squaring, one product less
+_THETA9 = 2.097847961257068
+_B9 = np.array([17643225600.0, 8821612800.0, 2075673600.0, 302702400.0, 30270240.0, 2162160.0,
+                110880.0, 3960.0, 90.0, 1.0])
 
 
 def expm(a: np.ndarray) -> np.ndarray:
@@ -23,6 +27,8 @@ def expm(a: np.ndarray) -> np.ndarray:
     n = shape[-1]
     a = a.reshape(-1, n, n)
     norm = np.abs(a).sum(axis=-2).max(axis=-1)
+    if norm.size and norm.max() <= _THETA9:
+        return _pade9(a).reshape(shape)
     with np.errstate(divide="ignore"):
         s = np.maximum(0, np.ceil(np.log2(np.maximum(norm, 1e-300) / _THETA13))).astype(int)
     a = a / (2.0 ** s)[:, None, None]
@@ -38,3 +44,16 @@ def expm(a: np.ndarray) -> np.ndarray:
         sel = s > step
         r[sel] = r[sel] @ r[sel]
     return r.reshape(shape)
+
+
+def _pade9(a: np.ndarray) -> np.ndarray:
+    """Padé 9 approximant of ``exp`` (accurate to rounding for 1-norms up to θ9)."""
+    eye = np.eye(a.shape[-1])
+    b = _B9
+    a2 = a @ a
+    a4 = a2 @ a2
+    a6 = a2 @ a4
+    a8 = a4 @ a4
+    u = a @ (b[9] * a8 + b[7] * a6 + b[5] * a4 + b[3] * a2 + b[1] * eye)
+    v = b[8] * a8 + b[6] * a6 + b[4] * a4 + b[2] * a2 + b[0] * eye
+    return np.linalg.solve(v - u, v + u)
