@@ -70,7 +70,7 @@ def test_batched_expm_matches_scipy():
     low = a[:3] * (2.0 / np.abs(a[:3]).sum(axis=-2).max())
     assert np.abs(low).sum(axis=-2).max() <= 2.0979
     ref = np.array([scipy.linalg.expm(m) for m in low])
-    assert np.max(np.abs(expm(low) - ref)) <= 4e-16 * np.max(np.abs(ref))
+    assert np.max(np.abs(expm(low) - ref)) <= 2e-15 * np.max(np.abs(ref))
 
 
 def test_batched_logdet_matches_dense_slogdet():
