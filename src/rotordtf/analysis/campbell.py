@@ -110,6 +110,7 @@ class Tracker:
         self.node_mask = red[red >= 0]  # reduced indices of the nodal displacements
         self.sense = spin_sense(model)
         self.eps = certify.OMEGA_STEP * max(abs(max_speed), self.F)
+        self.counters: dict[float, nep.ContourCounter] = {}  #: of the full solves, by speed
         self.stats = {"newton_solves": 0, "counts": 0, "full_solves": 0, "substeps": 0,
                       "certified_intervals": 0, "evaluations": 0}
         self.warnings: list[str] = []
@@ -132,7 +133,8 @@ class Tracker:
         self.stats["full_solves"] += 1
         out = []
         fn = self.fn(speed)
-        for zr in _from_estimates(fn, self.box) or nep.find_zeros(fn, self.box):
+        counter = self.counters[speed] = nep.ContourCounter(fn)  # its samples serve edges() too
+        for zr in _from_estimates(fn, self.box, counter) or nep.find_zeros(fn, self.box, counter=counter):
             vecs = zr.vectors
             if zr.multiplicity > 1:
                 u, v = _uv(self.system, self.system.unscale(vecs.T))
@@ -215,7 +217,8 @@ class Tracker:
         for attempt in range(4):
             try:
                 self.stats["counts"] += 1
-                return certify.sample(self.system, self.box, speed, self.eps, grid, self.stats)
+                return certify.sample(self.system, self.box, speed, self.eps, grid, self.stats,
+                                      self.counters.pop(speed, None))
             except nep.RootOnContour:
                 self._nudge(attempt)
         raise nep.SearchFailed(f"an eigenvalue stays on the edge of the search box at {speed:.8g} rad/s")

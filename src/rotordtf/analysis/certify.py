@@ -60,12 +60,14 @@ def _omega_derivative(system, speed: float, eps: float, z: np.ndarray, f: np.nda
 
 
 def sample(system, box: nep.Box, speed: float, eps: float, grid: EdgeSamples | None = None,
-           stats: dict | None = None) -> EdgeSamples:
-    """Count the zeros of ``box`` at ``speed``, reusing the sample points of ``grid``.
+           stats: dict | None = None, counter: nep.ContourCounter | None = None) -> EdgeSamples:
+    """Count the zeros of ``box`` at ``speed``, reusing the sample points of ``grid``
+    (or those of ``counter``, a counter of ``M(·, speed)`` that may have counted ``box``).
 
     Raises ``nep.RootOnContour`` when a zero lies on an edge.
     """
-    counter = nep.ContourCounter(EigenFunction(system, speed))
+    counter = nep.ContourCounter(EigenFunction(system, speed)) if counter is None else counter
+    before = counter.evaluations
     if grid is not None and grid.box == box:
         for key, (t, _, _) in grid.lines.items():
             counter._add(counter._line(*key), t)
@@ -76,7 +78,7 @@ def sample(system, box: nep.Box, speed: float, eps: float, grid: EdgeSamples | N
     f = np.concatenate([ln.f for ln in lines.values()])
     fw = _omega_derivative(system, speed, eps, z, f)
     if stats is not None:
-        stats["evaluations"] = stats.get("evaluations", 0) + counter.evaluations + len(z)
+        stats["evaluations"] = stats.get("evaluations", 0) + counter.evaluations - before + len(z)
     out, a = {}, 0
     for key, ln in lines.items():
         m = len(ln.t)

@@ -357,9 +357,12 @@ def solve_box(fn: MatrixFunction, box: Box, count: int) -> list[Zero] | None:
     return zeros
 
 
-def find_zeros(fn: MatrixFunction, box: Box, per_box: int = 4, max_boxes: int = 20000) -> list[Zero]:
-    """All zeros of det M in ``box`` with multiplicities; their total equals the winding."""
-    counter = ContourCounter(fn)
+def find_zeros(fn: MatrixFunction, box: Box, per_box: int = 4, max_boxes: int = 20000,
+               counter: ContourCounter | None = None) -> list[Zero]:
+    """All zeros of det M in ``box`` with multiplicities; their total equals the winding.
+
+    ``counter`` (of ``fn``) lends its edge samples, and keeps the new ones."""
+    counter = ContourCounter(fn) if counter is None else counter
     total = counter.count(box)
     stack = [(box, total, 0)]
     found: list[Zero] = []
@@ -490,7 +493,7 @@ def _solve_pairs(fn: MatrixFunction, abs_: np.ndarray, rhs: np.ndarray) -> tuple
 
 
 def from_estimates(fn: MatrixFunction, box: Box, est: np.ndarray, x0: np.ndarray,
-                   tol: float) -> list[Zero] | None:
+                   tol: float, counter: ContourCounter | None = None) -> list[Zero] | None:
     """The zeros in ``box`` from estimates and start vectors, or None if unverified.
 
     Polishes every estimate by ``newton_batch``, groups coincident results
@@ -520,7 +523,7 @@ def from_estimates(fn: MatrixFunction, box: Box, est: np.ndarray, x0: np.ndarray
             return None
         zeros.append(Zero(zc, len(g), np.empty((fn.n, 0))))
     try:
-        if ContourCounter(fn).count(box) != sum(zr.multiplicity for zr in zeros):
+        if (ContourCounter(fn) if counter is None else counter).count(box) != sum(zr.multiplicity for zr in zeros):
             return None
     except (RootOnContour, SearchFailed):
         return None
