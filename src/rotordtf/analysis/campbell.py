@@ -147,8 +147,13 @@ class Tracker:
         return mac(a[self.node_mask], b[self.node_mask])
 
     def classify(self, lam: complex, x: np.ndarray) -> tuple[str, float]:
-        u, v = _uv(self.system, self.system.unscale(x))
-        return whirl.mode_whirl(u, self.sense * np.sign(lam.imag or 1.0) * v)
+        return self.classify_many([lam], np.asarray(x)[None])[0]
+
+    def classify_many(self, lams, xs: np.ndarray) -> list[tuple[str, float]]:
+        """Whirl word and indicator of each eigenpair (rows of ``xs``)."""
+        u, v = _uv(self.system, self.system.unscale(np.asarray(xs)))  # (nodes, m)
+        signs = self.sense * np.array([np.sign(complex(lam).imag or 1.0) for lam in lams])
+        return whirl.mode_whirls(u, signs[None, :] * v)
 
     def _nudge(self, attempt: int) -> None:
         """Move the top (and sides) of the box by a relative 1e-7 · (attempt + 1), alternating."""
@@ -318,15 +323,17 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
                  for z, x in tr.full_solve(speeds[0])]
 
     def record(i):
-        for a in states[i]:
-            if not tr.in_box(a["lam"]):
-                continue
+        inside = [a for a in states[i] if tr.in_box(a["lam"])]
+        if not inside:
+            return
+        words = tr.classify_many([a["lam"] for a in inside], np.array([a["x"] for a in inside]))
+        for a, (word, ind) in zip(inside, words):
             rec = store[a["branch"]]
             rec["lam"][i] = a["lam"]
             if i - 1 in rec["x"]:
                 rec["mac"][i] = tr.shape_mac(rec["x"][i - 1], a["x"])
             rec["x"][i] = a["x"]
-            rec["whirl"][i], rec["ind"][i] = tr.classify(a["lam"], a["x"])
+            rec["whirl"][i], rec["ind"][i] = word, ind
 
     record(0)
     # a certificate first tries the rest of the sweep, and is halved until it holds; the

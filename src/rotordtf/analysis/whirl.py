@@ -41,17 +41,28 @@ def mode_whirl(x: np.ndarray, y: np.ndarray) -> tuple[str, float]:
     backward at all of them, ``line`` if straight at all, else ``mixed``.
     Returns the word and the amplitude-weighted mean indicator.
     """
+    return mode_whirls(np.asarray(x)[:, None], np.asarray(y)[:, None])[0]
+
+
+def mode_whirls(x: np.ndarray, y: np.ndarray) -> list[tuple[str, float]]:
+    """``mode_whirl`` of every column of ``x, y`` (nodes, modes)."""
     size = np.abs(x) ** 2 + np.abs(y) ** 2
-    if size.max() == 0:
-        return "line", 0.0
-    keep = size >= SMALL_ORBIT * size.max()
-    w = indicator(x[keep], y[keep])
-    mean = float(2 * np.sum(np.imag(x * np.conj(y))) / np.sum(size))
-    words = {word(v) for v in w}
-    if words == {"line"}:
-        return "line", mean
-    words.discard("line")
-    return (words.pop(), mean) if len(words) == 1 else ("mixed", mean)
+    top = size.max(axis=0)
+    keep = size >= SMALL_ORBIT * top
+    w = indicator(x, y)
+    straight = np.abs(w) < LINE_TOL
+    fwd = np.any(keep & ~straight & (w > 0), axis=0)
+    bwd = np.any(keep & ~straight & (w < 0), axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = 2 * np.sum(np.imag(x * np.conj(y)), axis=0) / np.sum(size, axis=0)
+    out = []
+    for k in range(x.shape[1]):
+        if top[k] == 0:
+            out.append(("line", 0.0))
+            continue
+        word = "mixed" if fwd[k] and bwd[k] else "forward" if fwd[k] else "backward" if bwd[k] else "line"
+        out.append((word, float(mean[k])))
+    return out
 
 
 def split_by_whirl(x: np.ndarray, y: np.ndarray) -> np.ndarray:
