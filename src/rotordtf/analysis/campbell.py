@@ -119,13 +119,15 @@ class Tracker:
         return EigenFunction(self.system, speed)
 
     # ---------------------------------------------------------------- Newton
-    def newton(self, speed: float, z, x, tol: float = 1e-13, max_iter: int = 30):
-        """Batched Newton (``nep.newton_batch``) for every (z_k, x_k) at one speed: z, x (rows), ok."""
+    def newton(self, speed: float, z, x, tol: float = 1e-13, max_iter: int = 30, dx=None):
+        """Batched Newton (``nep.newton_batch``) for every (z_k, x_k) at one speed, with
+        optional estimates ``dx`` (rows, NaN: none) of ``M' x``: z, x (rows), ok, M' x (rows)."""
         z = np.array(z, complex)
         x = np.array(x, complex).reshape(len(z), -1)
         self.stats["newton_solves"] += len(z)
-        z, xs, ok = nep.newton_batch(self.fn(speed), z, x.T, tol=tol, max_iter=max_iter)
-        return z, xs.T, ok
+        z, xs, ok, dxs = nep.newton_batch(self.fn(speed), z, x.T, tol=tol, max_iter=max_iter,
+                                          dxs=None if dx is None else np.asarray(dx).T, derivatives=True)
+        return z, xs.T, ok, dxs.T
 
     # ------------------------------------------------------- verified pieces
     def full_solve(self, speed: float) -> list[tuple[complex, np.ndarray]]:
@@ -181,7 +183,9 @@ class Tracker:
         if not active:
             return []
         pred = [_extrapolate(a["hist"], wb) for a in active]
-        z, x, ok = self.newton(wb, pred, np.array([_extrapolate_vector(a, wb) for a in active]))
+        guesses = [_extrapolate_vector(a, wb) for a in active]
+        z, x, ok, slope = self.newton(wb, pred, np.array([g[0] for g in guesses]),
+                                      dx=np.array([g[1] for g in guesses]))
         good = ok.copy()
         for k, a in enumerate(active):
             if good[k] and self.shape_mac(a["x"], x[k]) < MAC_MIN:
@@ -199,6 +203,7 @@ class Tracker:
                     p = basis @ (basis.conj().T @ active[j]["x"])
                     x[j] = p / np.linalg.norm(p)
                     z[j] = lam
+                    slope[j] = np.nan  # not of this vector
             else:
                 good[g] = False
         if not good.all():
@@ -213,7 +218,7 @@ class Tracker:
             if not np.isfinite(z[k]):
                 continue
             out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": a["hist"][-3:] + [(wb, complex(z[k]))],
-                        "xprev": (a["hist"][-1][0], a["x"])})
+                        "xprev": (a["hist"][-1][0], a["x"], a.get("slope")), "slope": slope[k]})
         return out
 
     def edges(self, speed: float, grid: certify.EdgeSamples | None = None) -> certify.EdgeSamples:
@@ -287,18 +292,24 @@ def _extrapolate(hist: list[tuple[float, complex]], w: float) -> complex:
     return complex(out)
 
 
-def _extrapolate_vector(a: dict, w: float) -> np.ndarray:
-    """A branch's mode vector at speed ``w``: linear from its last two (phase-aligned), else the last."""
-    x = a["x"]
+def _extrapolate_vector(a: dict, w: float) -> tuple[np.ndarray, np.ndarray]:
+    """A branch's mode vector at speed ``w``, and an estimate of ``M' x`` for it (NaN if none):
+    linear from the last two speeds (phase-aligned), else the last."""
+    x, r = a["x"], a.get("slope")
+    nan = np.full_like(x, np.nan)
     if "xprev" not in a:
-        return x
-    (w0, x0), w1 = a["xprev"], a["hist"][-1][0]
+        return x, nan
+    (w0, x0, r0), w1 = a["xprev"], a["hist"][-1][0]
     c = np.vdot(x0, x)
     if w1 == w0 or c == 0:
-        return x
-    x0 = x0 * (c / abs(c))
-    p = x + (x - x0) * (w - w1) / (w1 - w0)
-    return p / np.linalg.norm(p)
+        return x, nan
+    c /= abs(c)
+    t = (w - w1) / (w1 - w0)
+    p = x + (x - x0 * c) * t
+    size = np.linalg.norm(p)
+    if r is None or r0 is None or not (np.all(np.isfinite(r)) and np.all(np.isfinite(r0))):
+        return p / size, nan
+    return p / size, (r + (r - r0 * c) * t) / size
 
 
 def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult:
@@ -389,7 +400,7 @@ def _point(res: CampbellResult, br: Branch, i: int, j: int, w: float):
     t = (w - sp[i]) / (sp[j] - sp[i])
     seed = (1 - t) * br.lam[i] + t * br.lam[j]
     xs = br.vectors[i] if t <= 0.5 else br.vectors[j]
-    z, x, ok = tr.newton(w, [seed], xs[None, :])
+    z, x, ok, _ = tr.newton(w, [seed], xs[None, :])
     if not ok[0] or tr.shape_mac(xs, x[0]) < 0.5:
         raise nep.SearchFailed(f"branch {br.id} could not be continued to {w:.8g} rad/s")
     return complex(z[0]), x[0]

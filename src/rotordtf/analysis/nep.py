@@ -409,7 +409,7 @@ def split(counter: ContourCounter, b: Box, c: int, depth: int) -> list[tuple[Box
 
 
 def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float = 1e-14,
-                 max_iter: int = 30) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                 max_iter: int = 30, dxs: np.ndarray | None = None, derivatives: bool = False):
     """``newton`` for many eigenpairs at once: one batched evaluation per iteration.
 
     ``zs`` (m,) estimates, ``xs`` (n, m) vectors.  Returns the polished
@@ -424,10 +424,20 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
     its step is below ``tol`` relative, or when the error left after it,
     estimated as ``step² / previous step`` (exact for linear convergence,
     pessimistic for faster), is.
+
+    ``dxs`` (n, m), optional: estimates of ``M'(z) x`` at the given pairs
+    (NaN columns: none), used on the first iteration instead of the forward
+    difference (a chord step; continuation predicts them from the last
+    speeds).  With ``derivatives``, also returns ``M' x`` at the results
+    (n, m), for the next prediction.
     """
     z = np.array(zs, complex).copy()
     x = np.array(xs, complex).T.copy()  # rows: one vector per pair
-    x /= np.linalg.norm(x, axis=1, keepdims=True)
+    size0 = np.linalg.norm(x, axis=1, keepdims=True)
+    x /= size0
+    given = None if dxs is None else np.array(dxs, complex).T / size0
+    known = np.zeros(len(z), bool) if given is None else np.all(np.isfinite(given), axis=1)
+    slope = np.full_like(x, np.nan)  # M' x for the current x
     w = x.copy()
     npair = len(z)
     last = np.full(npair, np.inf)
@@ -444,6 +454,9 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
             break
         za = z[act]
         fresh = ~(np.abs(za - before_z[act]) > 1e-9 * np.maximum(np.abs(za), 1.0))  # NaN: no previous
+        chord = fresh & known[act]
+        known[act] = False
+        fresh &= ~chord
         h = 1e-8 * np.maximum(np.abs(za[fresh]), 1e-8)
         ab = fn.factors_band(np.concatenate([za, za[fresh] + h]))
         m = len(act)
@@ -453,7 +466,9 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
         rhs = np.empty_like(mx)
         if fresh.any():
             rhs[fresh] = (np.einsum("kij,kj->ki", fn.band_dense(ab[m:]), xa[fresh]) - mx[fresh]) / h[:, None]
-        sec = ~fresh
+        if chord.any():
+            rhs[chord] = given[act[chord]]
+        sec = ~fresh & ~chord
         rhs[sec] = (mx[sec] - before_mx[act[sec]]) / (za[sec] - before_z[act[sec]])[:, None]
         u, singular = _solve_pairs(fn, cur, rhs)
         exact[act[singular]] = done[act[singular]] = True  # exactly singular: the zero to machine precision
@@ -466,6 +481,8 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
         step = np.einsum("ki,ki->k", w[k].conj(), x[k]) / denom[go]
         z[k] -= step
         size = np.linalg.norm(u[go], axis=1, keepdims=True)
+        turn = np.einsum("ki,ki->k", x[k].conj(), u[go]) / size[:, 0]  # M' x follows x's phase
+        slope[k] = rhs[go] * np.where(turn != 0, turn / np.where(turn != 0, np.abs(turn), 1), 1)[:, None]
         x[k] = u[go] / size
         before_mx[k] = rhs[go] / size
         prev, last[k] = last[k], np.abs(step)
@@ -473,7 +490,7 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
         stop = (last[k] <= scale) | (np.isfinite(prev) & (last[k] <= 1e-3 * prev) & (last[k] ** 2 <= scale * prev))
         done[k[stop]] = conv[k[stop]] = True
     ok = exact | (np.isfinite(z) & (conv | (last <= 1e-9 * np.maximum(np.abs(z), 1.0))))
-    return z, x.T, ok
+    return (z, x.T, ok, slope.T) if derivatives else (z, x.T, ok)
 
 
 def _solve_pairs(fn: MatrixFunction, abs_: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
