@@ -37,11 +37,14 @@ import numpy as np
 
 from ..dtf.system import System, table_outside
 from . import certify, nep, whirl
+from . import functions as nep_functions
 from .eigen import _from_estimates, _uv, spin_sense
 from .functions import EigenFunction
 
 MAC_MIN = 0.8  #: smallest MAC between consecutive points of one branch
 MAX_DEPTH = 10  #: step halvings before a point is accepted with a warning
+BLOCK = 4  #: grid speeds continued by one batched Newton (continue_block)
+NEWTON_TOL = 1e-13  #: relative error left in a continued eigenvalue (estimated, nep.newton_batch)
 TRACK_LIMIT = 1.4  #: branches are followed up to |λ| = TRACK_LIMIT × F
 NEUTRAL = 1e-9  #: |Re λ| / |λ| below this is neutral (undamped), neither stable nor unstable
 RPM = 60 / (2 * np.pi)
@@ -119,7 +122,7 @@ class Tracker:
         return EigenFunction(self.system, speed)
 
     # ---------------------------------------------------------------- Newton
-    def newton(self, speed: float, z, x, tol: float = 1e-13, max_iter: int = 30, dx=None):
+    def newton(self, speed: float, z, x, tol: float = NEWTON_TOL, max_iter: int = 30, dx=None):
         """Batched Newton (``nep.newton_batch``) for every (z_k, x_k) at one speed, with
         optional estimates ``dx`` (rows, NaN: none) of ``M' x``: z, x (rows), ok, M' x (rows)."""
         z = np.array(z, complex)
@@ -177,6 +180,44 @@ class Tracker:
             return nep.circle_count(self.fn(speed), lam, radius, logs)
         except (nep.RootOnContour, nep.SearchFailed):
             return 0
+
+    def continue_block(self, active: list[dict], speeds) -> list[list[dict]]:
+        """The branches of ``active`` continued to each of several next ``speeds`` by one
+        batched Newton (predictions extrapolated from the same history).
+
+        Returns the branches at the first speeds whose every continuation passes the
+        checks of ``continue_to`` (converged, MAC with the previous speed, no two
+        branches on one eigenvalue); the rest are left to ``continue_to``.
+        """
+        nb, out = len(active), []
+        if nb == 0:
+            return [[] for _ in speeds]
+        pred, xs, dxs, at = [], [], [], []
+        for w in speeds:
+            for a in active:
+                guess = _extrapolate_vector(a, w)
+                pred.append(_extrapolate(a["hist"], w))
+                xs.append(guess[0])
+                dxs.append(guess[1])
+                at.append(w)
+        self.stats["newton_solves"] += len(pred)
+        z, x, ok, slope = nep.newton_batch(nep_functions.PairSpeeds(self.system, at), np.array(pred),
+                                           np.array(xs).T, tol=NEWTON_TOL, dxs=np.array(dxs).T,
+                                           derivatives=True)
+        x, slope = x.T, slope.T
+        prev, w0 = active, None
+        for i, w in enumerate(speeds):
+            part = slice(i * nb, (i + 1) * nb)
+            zi, xi = z[part], x[part]
+            if not ok[part].all() or any(len(g) > 1 for g in nep.cluster(zi, 1e-8 * max(self.F, 1.0))):
+                break
+            if any(self.shape_mac(a["x"], xi[k]) < MAC_MIN for k, a in enumerate(prev)):
+                break
+            prev = [{**a, "lam": complex(zi[k]), "x": xi[k], "hist": a["hist"][-3:] + [(w, complex(zi[k]))],
+                     "xprev": (a["hist"][-1][0], a["x"], a.get("slope")), "slope": slope[part][k]}
+                    for k, a in enumerate(prev)]
+            out.append(prev)
+        return out
 
     def continue_to(self, active: list[dict], wa: float, wb: float, depth: int = 0) -> list[dict]:
         """The branches of ``active`` (at speed ``wa``) continued to speed ``wb``."""
@@ -354,10 +395,21 @@ def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult
     sampled = {0: edges}
     while anchor < ns - 1:
         j = min(anchor + step, ns - 1)
-        for k in range(anchor + 1, j + 1):
-            if states[k] is None:
+        k = anchor + 1
+        while k <= j:
+            if states[k] is not None:
+                k += 1
+                continue
+            block = list(range(k, min(k + BLOCK, j + 1)))
+            done = tr.continue_block(states[k - 1], speeds[block]) if len(block) > 1 else []
+            gone: set = set()  # branches that left the tracked region stay out
+            for kk, nxt in zip(block, done):
+                gone |= {a["branch"] for a in nxt if not tr.trackable(a["lam"])}
+                states[kk] = [a for a in nxt if a["branch"] not in gone]
+            if not done:
                 nxt = tr.continue_to(states[k - 1], speeds[k - 1], speeds[k])
                 states[k] = [a for a in nxt if tr.trackable(a["lam"])]
+            k += max(1, len(done))
         end = sampled.get(j)
         if end is None or end.box != tr.box:  # samples of det M do not depend on the tracking
             end = sampled[j] = tr.edges(speeds[j], edges)

@@ -35,8 +35,8 @@ class EigenFunction:
         ab = self.system.band(*self.args(z))[0]
         return banded.band_matvec(ab, self.system.kl, self.system.ku, x)
 
-    def factors_band(self, z):
-        """Band storage of M at each z (for matrix-vector products)."""
+    def factors_band(self, z, pairs=None):
+        """Band storage of M at each z (``pairs``: which eigenpair each z belongs to; unused here)."""
         return self.system.band(*self.args(z))
 
     def factor_band(self, ab):
@@ -71,3 +71,14 @@ class SyncFunction(EigenFunction):
     def args(self, z):
         z = np.atleast_1d(np.asarray(z, complex))
         return 1j * self.ratio * z, z
+
+
+class PairSpeeds(EigenFunction):
+    """``M(z, Ω_k)`` with a reference speed per eigenpair: Newton on several speeds at once."""
+
+    def __init__(self, system: System, speeds):
+        self.system, self.speeds = system, np.asarray(speeds, float)
+        self.n = system.n
+
+    def factors_band(self, z, pairs=None):
+        return self.system.band(np.atleast_1d(np.asarray(z, complex)), self.speeds[pairs].astype(complex))

@@ -458,7 +458,7 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
         known[act] = False
         fresh &= ~chord
         h = 1e-8 * np.maximum(np.abs(za[fresh]), 1e-8)
-        ab = fn.factors_band(np.concatenate([za, za[fresh] + h]))
+        ab = fn.factors_band(np.concatenate([za, za[fresh] + h]), np.concatenate([act, act[fresh]]))
         m = len(act)
         cur = ab[:m]
         xa = x[act]
