@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import cProfile
-import io
 import json
 import os
 import platform
@@ -397,7 +396,6 @@ def write_report(results, header, profile, mem, out_md: Path, out_png: Path, ela
         L.append("|---|---|---|---|---|---|---|---|")
         for q in QUESTIONS:
             qrows = [r for r in rows if r["question"] == q]
-            rd = [r for r in qrows if r["code"].startswith("rotordtf")]
             for r in qrows:
                 ratio = ratio_text(rows, q, r) if r["code"].startswith("rotordtf") else ""
                 t = ("~" if "~" in r["note"] else "") + fmt_t(r["time"])

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import re
 
-import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st

@@ -52,7 +52,7 @@ def campbell(
     plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write campbell.png (default: yes)."),
 ):
     """Campbell diagram: every mode below F tracked over the speeds (verified), stability, order lines."""
-    from .analysis.campbell import MAC_MIN, MAX_DEPTH
+    from .analysis.tracking import MAC_MIN, MAX_DEPTH
     from .analysis.campbell import campbell as run
     from .report import campbell_plots, campbell_tables, writers
 

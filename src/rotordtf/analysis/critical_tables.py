@@ -15,12 +15,10 @@ and those critical speeds carry a warning.
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..dtf.system import System, table_breaks, table_outside
 from . import nep
 from .critical import DEFAULT_COUNT, REAL_TOL, CriticalResult, cross_coupling_note, result
-from .eigen import classify, first_estimate
+from .eigen import first_estimate
 from .functions import SyncFunction
 
 

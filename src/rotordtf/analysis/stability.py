@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .campbell import NEUTRAL, RPM, CampbellResult, _point, _root
+from .campbell import _point, _root
+from .tracking import NEUTRAL, RPM, CampbellResult
 
 
 def _state(lam: complex) -> int:

@@ -37,7 +37,7 @@ from .expm import expm
 from .lumped import LumpedPart, SpeedTable, bearing, intershaft, thin_disk
 from .pieces import Piece, elements
 from .rigid import rigid_transfer
-from .segment import KAPPA, Section, pieces_needed, scaled_exponent, state_scale, uniform_exponents
+from .segment import Section, pieces_needed, scaled_exponent, state_scale, uniform_exponents
 from .taper import steps_for_tolerance, varying_transfer
 
 #: number of unknowns per node (u, θx, v, θy)

@@ -8,7 +8,7 @@ model file each quantity may instead be a string with a unit ("1.2 in").
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, model_validator
 

@@ -1,0 +1,482 @@
+"""Verified tracking of every eigenvalue of a box across a speed sweep (for ``campbell``).
+
+Every eigenvalue of the search box ``B = [-F, F] × [h, F]`` (``h = 1e-6 F``,
+the box of ``eigen``) is followed across a sweep of reference speeds:
+
+1. at the first speed, all of them by the verified zero finder (the fast
+   path of ``eigen``, else ``nep.find_zeros``); a multiple eigenvalue (e.g.
+   forward and backward at rest) is split into its forward and backward
+   members;
+2. each branch is *continued*: its value predicted by the cubic through its
+   last four, its mode vector and ``M' x`` linearly from the last two, then
+   Newton's method (nonlinear inverse iteration, ``nep.newton_batch``: a
+   chord step with the predicted ``M' x``, then secants) — ``BLOCK`` grid
+   speeds of all branches in one batch (``continue_block``);
+3. a continued point is accepted only if Newton converged, the mode shape
+   matches the previous one (MAC ≥ ``MAC_MIN``), and no two branches landed
+   on the same eigenvalue unless a small argument-principle circle around it
+   confirms the multiplicity (an exact crossing: both stay, each with its
+   own vector from the eigenspace).  At the first speed of a block that
+   fails, continuation goes speed by speed (``continue_to``), halving the
+   step (up to ``MAX_DEPTH`` times), which resolves veering;
+4. the argument principle counts the zeros in ``B`` at a few speeds;
+   between two counted speeds ``certify.certified`` proves that no untracked
+   zero crossed an edge (else the interval is halved, down to adjacent
+   speeds, each counted).  If a count differs from the branches inside
+   ``B`` (a mode entered from above F, or one was lost), the zeros are
+   re-solved and matched to the branches, unmatched ones starting new
+   branches.  So nothing is lost or gained silently.
+
+Branches leaving ``B`` are followed a little beyond it (to 1.4 F) and
+reported only inside.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..dtf.system import System, table_outside
+from . import certify, nep, whirl
+from . import functions as nep_functions
+from .eigen import _from_estimates, _uv, spin_sense
+from .functions import EigenFunction
+
+MAC_MIN = 0.8  #: smallest MAC between consecutive points of one branch
+MAX_DEPTH = 10  #: step halvings before a point is accepted with a warning
+BLOCK = 4  #: grid speeds continued by one batched Newton (continue_block)
+NEWTON_TOL = 1e-13  #: relative error left in a continued eigenvalue (estimated, nep.newton_batch)
+TRACK_LIMIT = 1.4  #: branches are followed up to |λ| = TRACK_LIMIT × F
+NEUTRAL = 1e-9  #: |Re λ| / |λ| below this is neutral (undamped), neither stable nor unstable
+RPM = 60 / (2 * np.pi)
+
+
+@dataclass
+class Branch:
+    """One tracked whirl branch: its eigenvalue at every sweep speed (NaN where absent)."""
+
+    id: int
+    lam: np.ndarray  #: complex (speeds,)
+    whirl: list  #: word per speed ('' where absent)
+    indicator: np.ndarray
+    mac: np.ndarray  #: MAC with the previous speed's shape (NaN at the first point)
+    vectors: dict = field(default_factory=dict, repr=False)  #: speed index → reduced scaled vector
+
+    @property
+    def present(self) -> np.ndarray:
+        return np.isfinite(self.lam)
+
+    @property
+    def _re(self) -> np.ndarray:
+        """Re λ, with rounding-level values (|Re λ| ≤ 1e-12 |λ|, undamped modes) set to 0."""
+        re = self.lam.real
+        return np.where(np.abs(re) <= 1e-12 * np.abs(self.lam), 0.0, re)
+
+    @property
+    def log_dec(self) -> np.ndarray:
+        return -2 * np.pi * self._re / self.lam.imag
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        return -self._re / np.abs(self.lam)
+
+
+@dataclass
+class CampbellResult:
+    speeds: np.ndarray
+    max_freq: float
+    damped: bool
+    branches: list[Branch]
+    outside_table: list[list[str]]  #: per speed, the bearings whose table it is outside
+    stats: dict
+    warnings: list[str]
+    tracker: "Tracker" = field(repr=False)
+
+
+def mac(a: np.ndarray, b: np.ndarray) -> float:
+    """Modal assurance criterion of two complex vectors."""
+    den = np.vdot(a, a).real * np.vdot(b, b).real
+    return float(abs(np.vdot(a, b)) ** 2 / den) if den > 0 else 0.0
+
+
+class Tracker:
+    """Continuation of the eigenvalues of one System in the box of ``max_freq``."""
+
+    def __init__(self, model, max_freq: float, max_speed: float, damped: bool = True):
+        self.model = model
+        self.F = float(max_freq)
+        rmax = max(abs(r.ratio) for r in model.rotors)
+        self.system = System(model, 1.5 * self.F, rmax * abs(max_speed), damped=damped)
+        self.box = nep.Box(-self.F, self.F, 1e-6 * self.F, self.F)
+        sysm = self.system
+        node_dofs = np.concatenate([sysm._dofs(b) for b in range(len(sysm.nodes))])
+        red = sysm.reduced[node_dofs]
+        self.node_mask = red[red >= 0]  # reduced indices of the nodal displacements
+        self.sense = spin_sense(model)
+        self.eps = certify.OMEGA_STEP * max(abs(max_speed), self.F)
+        self.counters: dict[float, nep.ContourCounter] = {}  #: of the full solves, by speed
+        self.stats = {"newton_solves": 0, "counts": 0, "full_solves": 0, "substeps": 0,
+                      "certified_intervals": 0, "evaluations": 0}
+        self.warnings: list[str] = []
+
+    def fn(self, speed: float) -> EigenFunction:
+        return EigenFunction(self.system, speed)
+
+    # ---------------------------------------------------------------- Newton
+    def newton(self, speed: float, z, x, tol: float = NEWTON_TOL, max_iter: int = 30, dx=None):
+        """Batched Newton (``nep.newton_batch``) for every (z_k, x_k) at one speed, with
+        optional estimates ``dx`` (rows, NaN: none) of ``M' x``: z, x (rows), ok, M' x (rows)."""
+        z = np.array(z, complex)
+        x = np.array(x, complex).reshape(len(z), -1)
+        self.stats["newton_solves"] += len(z)
+        z, xs, ok, dxs = nep.newton_batch(self.fn(speed), z, x.T, tol=tol, max_iter=max_iter,
+                                          dxs=None if dx is None else np.asarray(dx).T, derivatives=True)
+        return z, xs.T, ok, dxs.T
+
+    # ------------------------------------------------------- verified pieces
+    def full_solve(self, speed: float) -> list[tuple[complex, np.ndarray]]:
+        """Every zero in the box, multiplicity expanded, multiple ones split by whirl."""
+        self.stats["full_solves"] += 1
+        out = []
+        fn = self.fn(speed)
+        counter = self.counters[speed] = nep.ContourCounter(fn)  # its samples serve edges() too
+        for zr in _from_estimates(fn, self.box, counter) or nep.find_zeros(fn, self.box, counter=counter):
+            vecs = zr.vectors
+            if zr.multiplicity > 1:
+                u, v = _uv(self.system, self.system.unscale(vecs.T))
+                vecs = vecs @ whirl.split_by_whirl(u, v)
+            for k in range(zr.multiplicity):
+                out.append((zr.z, vecs[:, k] / np.linalg.norm(vecs[:, k])))
+        return out
+
+    def shape_mac(self, a, b) -> float:
+        return mac(a[self.node_mask], b[self.node_mask])
+
+    def classify(self, lam: complex, x: np.ndarray) -> tuple[str, float]:
+        return self.classify_many([lam], np.asarray(x)[None])[0]
+
+    def classify_many(self, lams, xs: np.ndarray) -> list[tuple[str, float]]:
+        """Whirl word and indicator of each eigenpair (rows of ``xs``)."""
+        u, v = _uv(self.system, self.system.unscale(np.asarray(xs)))  # (nodes, m)
+        signs = self.sense * np.array([np.sign(complex(lam).imag or 1.0) for lam in lams])
+        return whirl.mode_whirls(u, signs[None, :] * v)
+
+    def _nudge(self, attempt: int) -> None:
+        """Move the top (and sides) of the box by a relative 1e-7 · (attempt + 1), alternating."""
+        f = self.F * (1 + (-1) ** attempt * 1e-7 * (attempt + 1))
+        self.box = nep.Box(-f, f, 1e-6 * self.F, f)
+        self.warnings.append(f"search box edge moved to {f:.10g} rad/s (an eigenvalue on the edge)")
+
+    def in_box(self, lam: complex) -> bool:
+        return bool(np.isfinite(lam)) and self.box.contains(complex(lam))
+
+    def trackable(self, lam: complex) -> bool:
+        return bool(np.isfinite(lam)) and lam.imag > 0.5 * self.box.y0 and abs(lam) <= TRACK_LIMIT * self.F
+
+    # ------------------------------------------------------------ stepping
+    def _multiplicity(self, speed: float, lam: complex, others: list[complex]) -> int:
+        radius = min([1e-6 * abs(lam)] + [abs(o - lam) / 3 for o in others if abs(o - lam) > 0])
+        try:
+            logs = nep.circle_samples(self.fn(speed), lam, radius, points=16)[2]
+            return nep.circle_count(self.fn(speed), lam, radius, logs)
+        except (nep.RootOnContour, nep.SearchFailed):
+            return 0
+
+    def continue_block(self, active: list[dict], speeds) -> list[list[dict]]:
+        """The branches of ``active`` continued to each of several next ``speeds`` by one
+        batched Newton (predictions extrapolated from the same history).
+
+        Returns the branches at the first speeds whose every continuation passes the
+        checks of ``continue_to`` (converged, MAC with the previous speed, no two
+        branches on one eigenvalue); the rest are left to ``continue_to``.
+        """
+        nb, out = len(active), []
+        if nb == 0:
+            return [[] for _ in speeds]
+        pred, xs, dxs, at = [], [], [], []
+        for w in speeds:
+            for a in active:
+                guess = _extrapolate_vector(a, w)
+                pred.append(_extrapolate(a["hist"], w))
+                xs.append(guess[0])
+                dxs.append(guess[1])
+                at.append(w)
+        self.stats["newton_solves"] += len(pred)
+        z, x, ok, slope = nep.newton_batch(nep_functions.PairSpeeds(self.system, at), np.array(pred),
+                                           np.array(xs).T, tol=NEWTON_TOL, dxs=np.array(dxs).T,
+                                           derivatives=True)
+        x, slope = x.T, slope.T
+        prev = active
+        for i, w in enumerate(speeds):
+            part = slice(i * nb, (i + 1) * nb)
+            zi, xi = z[part], x[part]
+            if not ok[part].all() or any(len(g) > 1 for g in nep.cluster(zi, 1e-8 * max(self.F, 1.0))):
+                break
+            if any(self.shape_mac(a["x"], xi[k]) < MAC_MIN for k, a in enumerate(prev)):
+                break
+            prev = [{**a, "lam": complex(zi[k]), "x": xi[k], "hist": a["hist"][-3:] + [(w, complex(zi[k]))],
+                     "xprev": (a["hist"][-1][0], a["x"], a.get("slope")), "slope": slope[part][k]}
+                    for k, a in enumerate(prev)]
+            out.append(prev)
+        return out
+
+    def continue_to(self, active: list[dict], wa: float, wb: float, depth: int = 0) -> list[dict]:
+        """The branches of ``active`` (at speed ``wa``) continued to speed ``wb``."""
+        if not active:
+            return []
+        pred = [_extrapolate(a["hist"], wb) for a in active]
+        guesses = [_extrapolate_vector(a, wb) for a in active]
+        z, x, ok, slope = self.newton(wb, pred, np.array([g[0] for g in guesses]),
+                                      dx=np.array([g[1] for g in guesses]))
+        good = ok.copy()
+        for k, a in enumerate(active):
+            if good[k] and self.shape_mac(a["x"], x[k]) < MAC_MIN:
+                good[k] = False
+        # two branches on one eigenvalue: an exact crossing only if the multiplicity says so
+        groups = nep.cluster(z, 1e-8 * max(self.F, 1.0))
+        for g in groups:
+            if len(g) < 2 or not all(good[g]):
+                continue
+            lam = complex(np.mean(z[g]))
+            others = [complex(z[j]) for j in range(len(z)) if j not in g]
+            if self._multiplicity(wb, lam, others) >= len(g):
+                basis, _ = nep.null_space(self.fn(wb), lam, len(g))
+                for j in g:  # each branch keeps the member of the eigenspace nearest its own shape
+                    p = basis @ (basis.conj().T @ active[j]["x"])
+                    x[j] = p / np.linalg.norm(p)
+                    z[j] = lam
+                    slope[j] = np.nan  # not of this vector
+            else:
+                good[g] = False
+        if not good.all():
+            if depth < MAX_DEPTH:
+                self.stats["substeps"] += 1
+                mid = 0.5 * (wa + wb)
+                return self.continue_to(self.continue_to(active, wa, mid, depth + 1), mid, wb, depth + 1)
+            self.warnings.append(f"branch identity uncertain between {wa:.8g} and {wb:.8g} rad/s "
+                                 f"(the step could not be resolved by {MAX_DEPTH} halvings)")
+        out = []
+        for k, a in enumerate(active):
+            if not np.isfinite(z[k]):
+                continue
+            out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": a["hist"][-3:] + [(wb, complex(z[k]))],
+                        "xprev": (a["hist"][-1][0], a["x"], a.get("slope")), "slope": slope[k]})
+        return out
+
+    def edges(self, speed: float, grid: certify.EdgeSamples | None = None) -> certify.EdgeSamples:
+        """The box's edge samples and count at ``speed`` (``certify.sample``); an eigenvalue on
+        the top edge moves the box by a hair."""
+        for attempt in range(4):
+            try:
+                self.stats["counts"] += 1
+                return certify.sample(self.system, self.box, speed, self.eps, grid, self.stats,
+                                      self.counters.pop(speed, None))
+            except nep.RootOnContour:
+                self._nudge(attempt)
+        raise nep.SearchFailed(f"an eigenvalue stays on the edge of the search box at {speed:.8g} rad/s")
+
+    def certified(self, a: certify.EdgeSamples, b: certify.EdgeSamples, states, i: int, j: int) -> bool:
+        """Whether the branches tracked from grid index i to j are all the zeros of the box between."""
+        speeds = self.speeds
+        ids = {s["branch"] for s in states[i]} & {s["branch"] for s in states[j]}
+        tracked = []
+        for bid in ids:
+            values = {k: s["lam"] for k in range(max(0, i - 1), min(len(states), j + 2)) if states[k]
+                      for s in states[k] if s["branch"] == bid}
+            ra, rb = certify.rate(speeds, values, i), certify.rate(speeds, values, j)
+            if ra is not None and rb is not None:
+                tracked.append((values[i], ra, values[j], rb))
+        return certify.certified(self.system, a, b, tracked, self.eps)
+
+    def resolve(self, active: list[dict], speed: float, new_id) -> list[dict]:
+        """Re-solve the box at ``speed`` and match the zeros to ``active`` (new branches get ``new_id()``)."""
+        for attempt in range(4):
+            try:
+                zeros = self.full_solve(speed)
+                break
+            except nep.RootOnContour:
+                self._nudge(attempt)
+        else:
+            raise nep.SearchFailed(f"an eigenvalue stays on the edge of the search box at {speed:.8g} rad/s")
+        from scipy.optimize import linear_sum_assignment
+
+        cand = [a for a in active if self.in_box(a["lam"])]
+        rest = [a for a in active if not self.in_box(a["lam"])]
+        matched, used = [], set()
+        if cand and zeros:
+            cost = np.array([[abs(a["lam"] - zl) / self.F + 1e-3 * (1 - self.shape_mac(a["x"], zx))
+                              for zl, zx in zeros] for a in cand])
+            rows, cols = linear_sum_assignment(cost)
+            for r, c in zip(rows, cols):
+                if abs(cand[r]["lam"] - zeros[c][0]) <= 1e-7 * self.F:
+                    matched.append(cand[r])
+                    used.add(c)
+                else:
+                    self.warnings.append(f"at {speed:.8g} rad/s a tracked eigenvalue {cand[r]['lam']:.8g} "
+                                         "was not confirmed by the full solve and was dropped")
+        for c, (zl, zx) in enumerate(zeros):
+            if c not in used:
+                matched.append({"branch": new_id(), "lam": zl, "x": zx, "hist": [(speed, zl), (speed, zl)]})
+        return matched + rest
+
+
+def _extrapolate(hist: list[tuple[float, complex]], w: float) -> complex:
+    """A branch's value at speed ``w`` from its last (speed, λ) points: the polynomial
+    through the distinct ones (up to a cubic)."""
+    pts = list(dict(hist).items())[-4:]
+    out = 0j
+    for i, (wi, li) in enumerate(pts):
+        basis = 1.0
+        for j, (wj, _) in enumerate(pts):
+            if j != i:
+                basis *= (w - wj) / (wi - wj)
+        out += li * basis
+    return complex(out)
+
+
+def _extrapolate_vector(a: dict, w: float) -> tuple[np.ndarray, np.ndarray]:
+    """A branch's mode vector at speed ``w``, and an estimate of ``M' x`` for it (NaN if none):
+    linear from the last two speeds (phase-aligned), else the last."""
+    x, r = a["x"], a.get("slope")
+    nan = np.full_like(x, np.nan)
+    if "xprev" not in a:
+        return x, nan
+    (w0, x0, r0), w1 = a["xprev"], a["hist"][-1][0]
+    c = np.vdot(x0, x)
+    if w1 == w0 or c == 0:
+        return x, nan
+    c /= abs(c)
+    t = (w - w1) / (w1 - w0)
+    p = x + (x - x0 * c) * t
+    size = np.linalg.norm(p)
+    if r is None or r0 is None or not (np.all(np.isfinite(r)) and np.all(np.isfinite(r0))):
+        return p / size, nan
+    return p / size, (r + (r - r0 * c) * t) / size
+
+
+def track(model, speeds, max_freq: float, damped: bool = True) -> CampbellResult:
+    """Tracked branches of ``model`` over ``speeds`` (rad/s, increasing) below ``max_freq``."""
+    speeds = np.asarray(speeds, float)
+    if speeds.ndim != 1 or len(speeds) < 1 or np.any(np.diff(speeds) <= 0):
+        raise ValueError("speeds must be a strictly increasing list")
+    tr = Tracker(model, max_freq, np.max(np.abs(speeds)), damped)
+    tr.speeds = speeds
+    ns = len(speeds)
+    store: dict[int, dict] = {}
+    counter = iter(range(10**9))
+
+    def new_id():
+        b = next(counter)
+        store[b] = {"lam": np.full(ns, np.nan + 1j * np.nan), "x": {}, "whirl": [""] * ns,
+                    "ind": np.full(ns, np.nan), "mac": np.full(ns, np.nan)}
+        return b
+
+    states: list[list[dict] | None] = [None] * ns
+    states[0] = [{"branch": new_id(), "lam": z, "x": x, "hist": [(speeds[0], z), (speeds[0], z)]}
+                 for z, x in tr.full_solve(speeds[0])]
+
+    def record(i):
+        inside = [a for a in states[i] if tr.in_box(a["lam"])]
+        if not inside:
+            return
+        words = tr.classify_many([a["lam"] for a in inside], np.array([a["x"] for a in inside]))
+        for a, (word, ind) in zip(inside, words):
+            rec = store[a["branch"]]
+            rec["lam"][i] = a["lam"]
+            if i - 1 in rec["x"]:
+                rec["mac"][i] = tr.shape_mac(rec["x"][i - 1], a["x"])
+            rec["x"][i] = a["x"]
+            rec["whirl"][i], rec["ind"][i] = word, ind
+
+    record(0)
+    # a certificate first tries the rest of the sweep, and is halved until it holds; the
+    # samples of det M at an interval's end are kept, so a failed try costs one count
+    anchor, step = 0, ns
+    edges = tr.edges(speeds[0]) if ns > 1 else None
+    sampled = {0: edges}
+    while anchor < ns - 1:
+        j = min(anchor + step, ns - 1)
+        k = anchor + 1
+        while k <= j:
+            if states[k] is not None:
+                k += 1
+                continue
+            block = list(range(k, min(k + BLOCK, j + 1)))
+            done = tr.continue_block(states[k - 1], speeds[block]) if len(block) > 1 else []
+            gone: set = set()  # branches that left the tracked region stay out
+            for kk, nxt in zip(block, done):
+                gone |= {a["branch"] for a in nxt if not tr.trackable(a["lam"])}
+                states[kk] = [a for a in nxt if a["branch"] not in gone]
+            if not done:
+                nxt = tr.continue_to(states[k - 1], speeds[k - 1], speeds[k])
+                states[k] = [a for a in nxt if tr.trackable(a["lam"])]
+            k += max(1, len(done))
+        end = sampled.get(j)
+        if end is None or end.box != tr.box:  # samples of det M do not depend on the tracking
+            end = sampled[j] = tr.edges(speeds[j], edges)
+        inside = sum(tr.in_box(a["lam"]) for a in states[j])
+        if end.count == inside and (j == anchor + 1 or tr.certified(edges, end, states, anchor, j)):
+            for k in range(anchor + 1, j + 1):
+                record(k)
+            tr.stats["certified_intervals"] += j > anchor + 1
+            anchor, edges, step = j, end, ns
+        elif j > anchor + 1:  # split the interval (the states continued so far stay valid)
+            step = max(1, (j - anchor) // 2)
+        else:  # adjacent speeds and the count disagrees: re-solve, later states are void
+            states[j] = tr.resolve(states[j], speeds[j], new_id)
+            states[j + 1:] = [None] * (ns - j - 1)
+            record(j)
+            anchor, edges, step = j, end, 1
+    # number the branches by first appearance, then by frequency
+    keys = []
+    for b, rec in store.items():
+        pres = np.flatnonzero(np.isfinite(rec["lam"]))
+        if pres.size:
+            keys.append((pres[0], rec["lam"][pres[0]].imag, b))
+    branches = []
+    for k, (_, _, b) in enumerate(sorted(keys)):
+        rec = store[b]
+        branches.append(Branch(k + 1, rec["lam"], rec["whirl"], rec["ind"], rec["mac"], rec["x"]))
+    outside = [table_outside(model, w) for w in speeds]
+    warnings = list(dict.fromkeys(tr.warnings))
+    bad = [w for w, o in zip(speeds, outside) if o]
+    if bad:
+        warnings.append(f"{len(bad)} speed(s) outside a bearing table ({bad[0]:.6g} ... {bad[-1]:.6g} rad/s): "
+                        "the table's end values were held; these points are marked in the CSV")
+    return CampbellResult(speeds, tr.F, damped, branches, outside, dict(tr.stats), warnings, tr)
+
+
+MODES_MARGIN = 1.2  #: band of ``modes_band`` over the highest wanted mode
+
+
+def modes_band(model, speeds, modes: int) -> float:
+    """A band F that holds the lowest ``modes`` modes: ``MODES_MARGIN`` × the highest
+    ``modes``-th frequency at the first, middle and last speed, from the quadratic
+    model's estimates (``guess``; no exact solve).  ``track_modes`` checks the band
+    on the result."""
+    from . import guess
+    from .eigen import _band_for
+
+    speeds = np.asarray(speeds, float)
+    top_speed = float(np.max(np.abs(speeds)))
+    rmax = max(abs(r.ratio) for r in model.rotors)
+    _, system = _band_for(model, top_speed, rmax * top_speed, modes)
+    top = []
+    for w in sorted({float(speeds[0]), float(speeds[len(speeds) // 2]), float(speeds[-1])}):
+        est = guess.estimates(system, w)
+        est = est[np.abs(est.real) <= est.imag]
+        top.append(est[min(modes, len(est)) - 1].imag)
+    return MODES_MARGIN * max(top)
+
+
+def track_modes(model, speeds, modes: int, damped: bool = True) -> CampbellResult:
+    """``track`` with the band of ``modes_band``, widened ×1.5 until every speed holds ``modes`` modes."""
+    f = modes_band(model, speeds, modes)
+    for _ in range(6):
+        res = track(model, speeds, f, damped)
+        held = np.sum([br.present for br in res.branches], axis=0) if res.branches else np.zeros(len(speeds))
+        if np.all(held >= modes):
+            return res
+        f *= 1.5
+    raise nep.SearchFailed(f"no band up to {f:.6g} rad/s holds {modes} modes at every speed")
