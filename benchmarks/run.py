@@ -457,13 +457,15 @@ def targets(results):
             if eng:
                 out.append(f"  Engine fast path (direct band/LU loop): {ross4['time'] / eng['time']:.1f}x "
                            f"({fmt_t(eng['time'])}).")
-        rd = row(dual, "rotordtf", "-", "campbell")
-        ross4 = row(dual, "ROSS", 4, "campbell")
+    for res in results:
+        rd = row(res, "rotordtf", "-", "campbell")
+        ross4 = row(res, "ROSS", 4, "campbell")
         if rd and ross4:
             x = ross4["time"] / rd["time"]
-            out.append(f"- 101-speed Campbell (8 modes), dual rotor, vs ROSS `run_campbell` at 4 el/seg: "
-                       f"**{x:.3g}x** (target ≥ 10x faster: {'met' if x >= 10 else 'MISSED'}, by a factor "
-                       f"{10 / x:.3g}); rotordtf {fmt_t(rd['time'])}, ROSS {fmt_t(ross4['time'])}.")
+            miss = "" if x >= 10 else f", by a factor {10 / x:.3g}"
+            out.append(f"- 101-speed Campbell (8 modes), {res['case']}, vs ROSS `run_campbell` at 4 el/seg: "
+                       f"**{x:.3g}x** faster (target ≥ 10x: {'met' if x >= 10 else 'MISSED'}{miss}); "
+                       f"rotordtf {fmt_t(rd['time'])}, ROSS {fmt_t(ross4['time'])}.")
     for res in results:
         rd = row(res, "rotordtf", "-", "eigen")
         r4 = row(res, "ROSS", 4, "eigen")
@@ -553,6 +555,13 @@ BEFORE_AFTER = [
     "",
     "(The first run's machine was more heavily loaded by other jobs: compare ratios to ROSS, "
     "measured in the same run, rather than absolute times.)",
+    "",
+    "The Campbell rows changed most in the session of 2026-12-13 (previous run: dual rotor 6.77 s "
+    "= 1.04x ROSS, shaft-disk 3.30 s, two-disk 2.72 s): the box is counted at a few speeds and "
+    "the intervals between certified (`analysis/certify.py`) instead of one count per speed; "
+    "four speeds per batched Newton with a chord first step from predicted `M'x`; edge "
+    "sampling relaxed to what its derivative checks need; the band from the quadratic model "
+    "instead of two `eigen` calls (`campbell.track_modes`).",
 ]
 
 
