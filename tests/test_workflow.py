@@ -183,6 +183,38 @@ def test_batch_with_broken_and_failing_models(tmp_path, monkeypatch):
     assert "Traceback" not in res.output
 
 
+def test_batch_timeout_stops_a_stuck_model_and_keeps_the_others(tmp_path, monkeypatch):
+    import time
+
+    from rotordtf.analysis import eigen as eigen_mod
+
+    src = tmp_path / "models"
+    src.mkdir()
+    good = (ROOT / "models/paper/shaft_disk.yaml").read_text()
+    (src / "good.yaml").write_text(good + "analyses: [{type: critical, max_speed: 600}]\n")
+    (src / "slow.yaml").write_text(good.replace("name: shaft_disk", "name: slow")
+                                   + "analyses: [{type: critical, max_speed: 600}, {type: eigen, modes: 2}]\n")
+    real = eigen_mod.eigen
+
+    def eigen(model, *args, **kw):  # forked workers see this: "slow" hangs in its second analysis
+        if model.name == "slow":
+            time.sleep(60)
+        return real(model, *args, **kw)
+
+    monkeypatch.setattr(eigen_mod, "eigen", eigen)
+    t0 = time.perf_counter()
+    res = cli("batch", src, "--out", tmp_path / "R", "--jobs", 2, "--timeout", 3)
+    assert time.perf_counter() - t0 < 30
+    assert res.exit_code == 1, res.output
+    by = {m["report"]: m for m in json.loads((tmp_path / "R" / "index.json").read_text())["models"]}
+    assert by["good"]["status"] == "ok"
+    assert by["slow"]["status"] == "failed" and "timeout of 3 s" in by["slow"]["messages"][0]
+    assert (tmp_path / "R" / "slow" / "critical.csv").is_file()  # finished before the stop, complete
+    assert not (tmp_path / "R" / "slow" / "eigen.csv").exists()
+    assert check_index_html(tmp_path / "R" / "index.html") == []
+    assert cli("batch", src, "--out", tmp_path / "S", "--timeout", 0).exit_code == 2
+
+
 def test_run_and_subcommands_share_the_settings(tmp_path):
     model = tmp_path / "m.yaml"
     model.write_text((ROOT / "models/paper/shaft_disk.yaml").read_text()

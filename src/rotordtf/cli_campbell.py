@@ -99,18 +99,32 @@ def campbell(
     writers.write_json(folder / "campbell.json", "campbell", model, settings, results, warns)
     if plot:
         campbell_plots.campbell_png(camp, folder / "campbell.png", f"{model.name}: Campbell diagram")
-    table = Table(title=f"{model.name}: order-line intersections (undamped = critical speeds)")
-    for col in ("order", "mode", "Ω (rad/s)", "Ω (rpm)", "f (Hz)", "whirl"):
-        table.add_column(col, justify="right" if col != "whirl" else "left")
-    for r in camp.intersections_undamped:
-        table.add_row(f"{r['order']:g}×", str(r["branch"]), f"{r['speed_rad_s']:.8g}", f"{r['speed_rpm']:.8g}",
-                      f"{r['freq_hz']:.6g}", r["whirl"])
-    console.print(table)
+    if res.damped:  # the diagram's own crossings first, then the undamped ones (= critical speeds)
+        console.print(_intersection_table(f"{model.name}: order-line intersections of the damped system "
+                                          "(the diagram; modes numbered as in campbell.csv)",
+                                          camp.intersections, damping=True))
+    console.print(_intersection_table(f"{model.name}: order-line intersections of the undamped system "
+                                      "(= critical speeds)", camp.intersections_undamped))
     console.print(f"{len(res.branches)} branches below {res.max_freq:.6g} rad/s over {len(sp)} speeds; "
                   f"stability: {camp.onset['note']}")
     for w in warns:
         err_console.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)
     console.print(f"reports: {folder}/campbell.csv, campbell.json" + (", campbell.png" if plot else ""))
+
+
+def _intersection_table(title: str, rows: list[dict], damping: bool = False) -> Table:
+    table = Table(title=title)
+    cols = ["order", "mode", "Ω (rad/s)", "Ω (rpm)", "f (Hz)", "whirl"] + (["log dec", "ζ"] if damping else [])
+    for col in cols:
+        table.add_column(col, justify="left" if col == "whirl" else "right")
+    for r in rows:
+        digits = 7 if damping else 8  # the damped table has two more columns (80-column terminals)
+        cells = [f"{r['order']:g}×", str(r["branch"]), f"{r['speed_rad_s']:.{digits}g}",
+                 f"{r['speed_rpm']:.{digits}g}", f"{r['freq_hz']:.6g}", r["whirl"]]
+        if damping:
+            cells += [f"{r['log_dec']:.3g}", f"{r['damping_ratio']:.3g}"]
+        table.add_row(*cells)
+    return table
 
 
 MAP_COLUMNS = ["stiffness_n_m", "index", "speed_rad_s", "speed_rpm", "whirl"]

@@ -89,6 +89,7 @@ def batch(
     only: Optional[str] = typer.Option(None, "--only", help=ONLY_HELP),
     set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
     plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write the PNGs (default: as each entry says)."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", min=0.001, help="Stop a model still running after this many seconds (recorded as failed)."),
 ):
     """'run' on every model file, in parallel processes, with a summary, index.json and index.html.
 
@@ -136,7 +137,8 @@ def batch(
     t0 = time.perf_counter()
     out.mkdir(parents=True, exist_ok=True)
     try:
-        records = run_batch(files, out, jobs, kinds, sets, plot, events=events, started=progress.start)
+        records = run_batch(files, out, jobs, kinds, sets, plot, events=events, started=progress.start,
+                            timeout=timeout)
     finally:
         progress.stop()
     doc = index_json(records, out, spec)

@@ -582,29 +582,60 @@ def _init_worker(queue) -> None:
     _QUEUE = queue
 
 
-def _worker(path: str, folder: str, name: str, only, sets, plot) -> dict:
-    """Run one model in a worker process (its printing silenced); the record as a dict."""
+class ModelTimeout(BaseException):
+    """A model's run took longer than the batch's ``--timeout`` (not an ``Exception``, so
+    no analysis's error handling swallows it)."""
+
+
+def _alarm(signum, frame):
+    raise ModelTimeout
+
+
+def _worker(path: str, folder: str, name: str, only, sets, plot, timeout: float | None = None) -> dict:
+    """Run one model in a worker process (its printing silenced); the record as a dict.
+
+    With ``timeout`` (s, POSIX), a model still running after it is stopped and
+    recorded as failed; the reports it finished stay (each written atomically).
+    """
+    import signal
+
     queue = _QUEUE
 
     def progress(event, value):
         if queue is not None:
             queue.put((name, event, value))
 
-    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
-        record = run_model(Path(path), Path(folder), only, sets, plot, progress)
+    alarm = timeout is not None and hasattr(signal, "setitimer")
+    if alarm:
+        signal.signal(signal.SIGALRM, _alarm)
+        signal.setitimer(signal.ITIMER_REAL, float(timeout))
+    try:
+        with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
+            record = run_model(Path(path), Path(folder), only, sets, plot, progress)
+    except ModelTimeout:
+        from .report import writers
+
+        record = ModelRecord(file=path, folder=folder, status="failed", sha256=writers.file_sha256(Path(path)),
+                             messages=[f"stopped: still running after the batch timeout of {timeout:g} s"])
+        Path(folder).mkdir(parents=True, exist_ok=True)
+        run_json(record, Path(folder))
+    finally:
+        if alarm:
+            signal.setitimer(signal.ITIMER_REAL, 0)
     return record.as_dict()
 
 
 def run_batch(files: list[Path], out: Path, jobs: int | None = None, only=None, sets=None, plot=None,
               events: Callable[[str, str, Any], None] | None = None,
-              started: Callable[[], None] | None = None) -> list[ModelRecord]:
+              started: Callable[[], None] | None = None, timeout: float | None = None) -> list[ModelRecord]:
     """`run_model` on every file in ``jobs`` processes (default: the cores),
     into ``out/<name>/``; ``events(name, event, value)`` reports progress
     ("queued", "analyses", "analysis", "done", "finished"). A model that
     fails, or a worker that dies, is a record, never an exception. Records
     in the order of ``files``. ``started()`` is called once the worker
     processes exist (start a progress display there: no thread is running
-    in the parent when the workers are forked)."""
+    in the parent when the workers are forked). ``timeout`` (s): a model still
+    running after it is stopped and recorded as failed."""
     import multiprocessing as mp
     import queue as queue_mod
     from concurrent.futures import ProcessPoolExecutor, wait, FIRST_COMPLETED
@@ -630,7 +661,7 @@ def run_batch(files: list[Path], out: Path, jobs: int | None = None, only=None, 
 
     with ProcessPoolExecutor(max_workers=min(jobs, max(1, len(files))), mp_context=ctx,
                              initializer=_init_worker, initargs=(q,)) as pool:
-        futures = {pool.submit(_worker, str(f), str(out / names[f]), names[f], only, sets, plot): f
+        futures = {pool.submit(_worker, str(f), str(out / names[f]), names[f], only, sets, plot, timeout): f
                    for f in files}
         pending = set(futures)
         if started is not None:
