@@ -61,7 +61,12 @@ def scaled_exponent(s, spin, sec: Section, length: float, ei_ref: float | None =
     g = 2.0 * sec.rho_i * spin * s * ell2 / ei
     flex = ei / sec.ei
     p, q, g, flex = np.broadcast_arrays(p, q, g, flex)  # section fields may be arrays (tapers)
-    a = np.zeros(p.shape + (8, 8), complex)
+    return _exponent(p, q, g, flex)
+
+
+def _exponent(p, q, g, flex) -> np.ndarray:
+    """The scaled exponent from its dimensionless numbers (arrays of one shape, or scalars)."""
+    a = np.zeros(np.shape(p) + (8, 8), complex)
     a[..., U, TY] = 1.0
     a[..., TX, MX] = -flex
     a[..., V, TX] = -1.0
@@ -89,20 +94,7 @@ def uniform_exponents(s, speed, groups: np.ndarray) -> np.ndarray:
     p = ca * s2
     q = ci * s2
     g = 2.0 * ci * ratio * speed * s
-    a = np.zeros(p.shape + (8, 8), complex)
-    a[..., U, TY] = 1.0
-    a[..., TX, MX] = -1.0
-    a[..., V, TX] = -1.0
-    a[..., TY, MY] = -1.0
-    a[..., FX, U] = -p
-    a[..., FY, V] = -p
-    a[..., MX, TX] = -q
-    a[..., MX, TY] = -g
-    a[..., MX, FY] = 1.0
-    a[..., MY, TX] = g
-    a[..., MY, TY] = -q
-    a[..., MY, FX] = -1.0
-    return a
+    return _exponent(p, q, g, 1.0)
 
 
 def state_scale(sec: Section, length: float, ei_ref: float | None = None) -> np.ndarray:
