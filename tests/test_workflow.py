@@ -209,10 +209,15 @@ def test_batch_timeout_stops_a_stuck_model_and_keeps_the_others(tmp_path, monkey
     by = {m["report"]: m for m in json.loads((tmp_path / "R" / "index.json").read_text())["models"]}
     assert by["good"]["status"] == "ok"
     assert by["slow"]["status"] == "failed" and "timeout of 3 s" in by["slow"]["messages"][0]
+    assert by["slow"]["name"] == "slow" and [a["stem"] for a in by["slow"]["analyses"]] == ["critical"]
     assert (tmp_path / "R" / "slow" / "critical.csv").is_file()  # finished before the stop, complete
+    run = json.loads((tmp_path / "R" / "slow" / "run.json").read_text())["results"]  # no times: deterministic
+    assert run["status"] == "failed" and "timeout" in run["messages"][0] and len(run["analyses"]) == 1
+    assert "stopped" in res.output and "timeout" in res.output  # the reason in the summary table
     assert not (tmp_path / "R" / "slow" / "eigen.csv").exists()
     assert check_index_html(tmp_path / "R" / "index.html") == []
-    assert cli("batch", src, "--out", tmp_path / "S", "--timeout", 0).exit_code == 2
+    for bad in ("0", "-1", "inf", "nan"):
+        assert cli("batch", src, "--out", tmp_path / "S", "--timeout", bad).exit_code == 2, bad
 
 
 def test_run_and_subcommands_share_the_settings(tmp_path):

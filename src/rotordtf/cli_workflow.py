@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 import time
@@ -89,17 +90,20 @@ def batch(
     only: Optional[str] = typer.Option(None, "--only", help=ONLY_HELP),
     set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
     plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write the PNGs (default: as each entry says)."),
-    timeout: Optional[float] = typer.Option(None, "--timeout", min=0.001, help="Stop a model still running after this many seconds (recorded as failed)."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", min=0.001, help="Stop a model still running after this many seconds (it counts as failed; its finished reports stay)."),
 ):
     """'run' on every model file, in parallel processes, with a summary, index.json and index.html.
 
-    A broken model file or a failing analysis is reported and does not stop
-    the others. Exit 0 all ok, 1 any model failed (or was invalid), 2 usage."""
+    A broken model file, a failing analysis or a model stopped by --timeout
+    is reported and does not stop the others. Exit 0 all ok, 1 any model
+    failed (or was invalid), 2 usage."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from .report.index_html import write_index_html
     from .runner import discover, index_json, report_names, run_batch
 
+    if timeout is not None and not math.isfinite(timeout):
+        fail(f"--timeout: expected a finite number of seconds; found {timeout:g}")
     kinds, sets = _options(only, set_)
     files = discover(spec)
     if not files:
@@ -150,7 +154,7 @@ def batch(
         analyses = ", ".join(a.stem if a.status == "ok" else f"{a.stem} ([red]{a.status}[/])"
                              for a in rec.analyses) or "-"
         status = _status(rec.status)
-        if rec.status == "invalid" and rec.messages:
+        if rec.status in ("invalid", "failed") and rec.messages:
             status += f"\n[dim]{rec.messages[0]}[/]" + (f"\n[dim](+{len(rec.messages) - 1} more)[/]"
                                                         if len(rec.messages) > 1 else "")
         for a in rec.analyses:

@@ -256,7 +256,7 @@ def run_analysis(model, settings: AnalysisSettings, folder: Path) -> Output:
 
 def run_model(path: Path, folder: Path, only: list[str] | None = None, sets: dict | None = None,
               plot: bool | None = None, progress: Callable[[str, Any], None] | None = None,
-              console=None) -> ModelRecord:
+              console=None, record: ModelRecord | None = None) -> ModelRecord:
     """Load ``path`` and run its analyses into ``folder`` (never raises for a
     bad model or a failing analysis: the record says what happened). Writes
     ``run.json``. ``progress(event, value)`` gets ("analyses", n),
@@ -266,7 +266,8 @@ def run_model(path: Path, folder: Path, only: list[str] | None = None, sets: dic
 
     t0 = time.perf_counter()
     path, folder = Path(path), Path(folder)
-    record = ModelRecord(file=str(path), folder=str(folder))
+    if record is None:  # a caller's record is filled as the run goes (what a timeout keeps)
+        record = ModelRecord(file=str(path), folder=str(folder))
     progress = progress or (lambda event, value: None)
     try:
         model = load_model(path)
@@ -606,17 +607,20 @@ def _worker(path: str, folder: str, name: str, only, sets, plot, timeout: float 
             queue.put((name, event, value))
 
     alarm = timeout is not None and hasattr(signal, "setitimer")
+    record = ModelRecord(file=path, folder=folder)
+    t0 = time.perf_counter()
     if alarm:
         signal.signal(signal.SIGALRM, _alarm)
         signal.setitimer(signal.ITIMER_REAL, float(timeout))
     try:
         with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
-            record = run_model(Path(path), Path(folder), only, sets, plot, progress)
-    except ModelTimeout:
-        from .report import writers
-
-        record = ModelRecord(file=path, folder=folder, status="failed", sha256=writers.file_sha256(Path(path)),
-                             messages=[f"stopped: still running after the batch timeout of {timeout:g} s"])
+            record = run_model(Path(path), Path(folder), only, sets, plot, progress, record=record)
+    except ModelTimeout:  # the analyses finished so far stay in the record (and their reports)
+        if alarm:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+        record.status = "failed"
+        record.messages.append(f"stopped: still running after the batch timeout of {timeout:g} s")
+        record.seconds = time.perf_counter() - t0
         Path(folder).mkdir(parents=True, exist_ok=True)
         run_json(record, Path(folder))
     finally:
