@@ -82,6 +82,7 @@ def test_one_x_intersections_equal_the_critical_speeds():
     assert len(ones) == len(crit.speeds) == 3
     np.testing.assert_allclose([r["speed_rad_s"] for r in ones], crit.speeds, rtol=1e-6)
     assert [r["whirl"] for r in ones] == crit.whirl == ["backward", "forward", "backward"]
+    assert all(r["log_dec"] == 0 and r["damping_ratio"] == 0 for r in camp.intersections)  # undamped: exactly
     twos = [r for r in camp.intersections if r["order"] == 2]
     for r in twos:
         assert r["freq_rad_s"] == pytest.approx(2 * r["speed_rad_s"], rel=1e-9)
@@ -185,3 +186,20 @@ def test_cli_campbell_modes_option_sets_the_band(tmp_path):
     assert len(per_speed) == 7 and min(per_speed.values()) >= 4
     bad = runner.invoke(app, ["campbell", "models/paper/shaft_disk.yaml", "--speeds", "0:600:7", "--modes", "0"])
     assert bad.exit_code == 2
+
+
+def test_modes_and_max_freq_exclude_each_other_and_the_command_line_wins(tmp_path):
+    base = open(CATALOGUE).read()
+    with_f = tmp_path / "f.yaml"
+    with_f.write_text(base + 'analyses:\n  - {type: campbell, speeds: "0:1500:11", max_freq: 300}\n')
+    res = runner.invoke(app, ["campbell", str(with_f), "--modes", "4", "--no-plot", "--out", str(tmp_path / "a")])
+    assert res.exit_code == 0, res.output
+    doc = json.load(open(tmp_path / "a" / "campbell.json"))
+    assert doc["settings"]["modes"] == 4 and doc["settings"]["max_freq_rad_s"] > 300  # the file's F dropped
+    both = runner.invoke(app, ["campbell", str(with_f), "--modes", "4", "--max-freq", "300"])
+    assert both.exit_code == 2 and "exclude each other" in both.output
+    bad = tmp_path / "b.yaml"
+    bad.write_text(base + 'analyses:\n  - {type: campbell, speeds: "0:1500:11", max_freq: 300, modes: 4}\n')
+    res = runner.invoke(app, ["campbell", str(bad)])
+    assert res.exit_code == 2 and "b.yaml:" in res.output and "analyses[0].modes" in res.output
+

@@ -105,7 +105,8 @@ def campbell(
                                           camp.intersections, damping=True))
     console.print(_intersection_table(f"{model.name}: order-line intersections of the undamped system "
                                       "(= critical speeds)", camp.intersections_undamped))
-    console.print(f"{len(res.branches)} branches below {res.max_freq:.6g} rad/s over {len(sp)} speeds; "
+    band = f" (the band holding the {modes} lowest modes at every speed)" if modes else ""
+    console.print(f"{len(res.branches)} branches below {res.max_freq:.6g} rad/s{band} over {len(sp)} speeds; "
                   f"stability: {camp.onset['note']}")
     for w in warns:
         err_console.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)

@@ -118,7 +118,12 @@ def resolve_settings(model, kind: str, overrides: dict | None = None, case: str 
     else:
         if case is not None:
             raise SettingsError(f"the model file has no '{kind}' entry with case '{case}'", "case")
-    data = {**base, **{k: v for k, v in (overrides or {}).items() if v is not None}, "type": kind}
+    given = {k: v for k, v in (overrides or {}).items() if v is not None}
+    for a, b in getattr(cls, "EXCLUSIVE", ()):  # one of a pair on the command line replaces the other
+        for mine, other in ((a, b), (b, a)):
+            if mine in given and other not in given:
+                base.pop(other, None)
+    data = {**base, **given, "type": kind}
     try:
         return cls.model_validate(data)
     except ValidationError as exc:

@@ -73,10 +73,11 @@ def intersections(res: CampbellResult, orders, rate: float = 1.0) -> list[dict]:
                     w = _root(res, br, i, i + 1, g)
                     lam, x = _point(res, br, i, i + 1, w) if w != res.speeds[i] else (br.lam[i], br.vectors[i])
                     word, _ = res.tracker.classify(lam, x)
+                    re = 0.0 if abs(lam.real) <= 1e-12 * abs(lam) else lam.real  # undamped: exactly 0
                     out.append({"order": float(order), "branch": br.id, "speed_rad_s": w, "speed_rpm": w * RPM,
                                 "freq_rad_s": lam.imag, "freq_hz": lam.imag / (2 * np.pi), "whirl": word,
-                                "log_dec": -2 * np.pi * lam.real / lam.imag,
-                                "damping_ratio": -lam.real / abs(lam),
+                                "log_dec": -2 * np.pi * re / lam.imag,
+                                "damping_ratio": -re / abs(lam),
                                 "system": "damped" if res.damped else "undamped"})
     out.sort(key=lambda r: (r["order"], r["speed_rad_s"]))
     return out

@@ -473,10 +473,11 @@ def modes_band(model, speeds, modes: int) -> float:
 def track_modes(model, speeds, modes: int, damped: bool = True) -> CampbellResult:
     """``track`` with the band of ``modes_band``, widened ×1.5 until every speed holds ``modes`` modes."""
     f = modes_band(model, speeds, modes)
-    for _ in range(6):
+    for attempt in range(6):
+        if attempt:
+            f *= 1.5
         res = track(model, speeds, f, damped)
         held = np.sum([br.present for br in res.branches], axis=0) if res.branches else np.zeros(len(speeds))
         if np.all(held >= modes):
             return res
-        f *= 1.5
     raise nep.SearchFailed(f"no band up to {f:.6g} rad/s holds {modes} modes at every speed")

@@ -24,9 +24,9 @@ from __future__ import annotations
 
 import difflib
 import typing
-from typing import Annotated, Any, Literal, Optional, Union
+from typing import Annotated, Any, ClassVar, Literal, Optional, Union
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, WrapValidator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, WrapValidator, model_validator
 from pydantic_core import PydanticCustomError
 
 from .units import AngularSpeed, quantity
@@ -125,6 +125,16 @@ class CampbellSettings(AnalysisSettings):
     sync_rotor: Optional[str] = Field(None, description="rotor whose speed the order lines follow (default: the first)")
     undamped: bool = Field(False, description="diagram of the undamped system (bearing damping and cross-coupled stiffness dropped)")
     plot: bool = Field(True, description="write campbell.png")
+
+    #: pairs of fields of which one given on the command line drops the other from the file
+    EXCLUSIVE: ClassVar[tuple] = (("modes", "max_freq"),)
+
+    @model_validator(mode="after")
+    def _one_band(self):
+        if self.modes is not None and self.max_freq is not None:
+            raise PydanticCustomError("model_check", "modes and max_freq exclude each other (a band holding "
+                                      "the N lowest modes, or every mode up to F): give one", {"field": "modes"})
+        return self
 
 
 class MapSettings(AnalysisSettings):
