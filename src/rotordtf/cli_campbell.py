@@ -51,7 +51,7 @@ def campbell(
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
     plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write campbell.png (default: yes)."),
 ):
-    """Campbell diagram: every mode below F tracked over the speeds (verified), stability, order lines."""
+    """Campbell diagram: every mode below F (or the N lowest) tracked over the speeds (verified), stability, order lines."""
     from .analysis.tracking import MAC_MIN, MAX_DEPTH
     from .analysis.campbell import campbell as run
     from .report import campbell_plots, campbell_tables, writers
@@ -90,8 +90,9 @@ def campbell(
                 "search_region": {"imag_min_rad_s": 1e-6 * res.max_freq, "imag_max_rad_s": res.max_freq,
                                   "real_min_rad_s": -res.max_freq, "real_max_rad_s": res.max_freq},
                 "tracking": {"mac_min": MAC_MIN, "max_halvings": MAX_DEPTH, "verification": "argument-principle count of the search "
-                             "region at certified interval ends; between them no untracked eigenvalue crosses its edge "
-                             "(certify.py); re-solved where a count disagrees"}}
+                             "region at the ends of certified intervals; between them a check, to the standard of "
+                             "the count, that no untracked eigenvalue crosses its edge (certify.py); re-solved "
+                             "where a count disagrees"}}
     results = {"branches": campbell_tables.branch_summary(res), "intersections": camp.intersections,
                "intersections_undamped": camp.intersections_undamped,
                "stability": {"onset": camp.onset, "crossings": camp.crossings},

@@ -17,8 +17,8 @@ from rich.table import Table
 from .cli import console, err_console, fail, out_dir
 
 ONLY_HELP = "Run only these analysis types (comma-separated); a type the file does not list runs with its defaults."
-SET_HELP = ("Override a setting of every entry of a type: TYPE.FIELD=VALUE (e.g. critical.max_speed='20000 rpm', "
-            "eigen.modes=4); repeatable. Fields are the subcommand's options (model/analyses.py).")
+SET_HELP = ("Override a setting of every entry of a type, e.g. eigen.modes=4 or "
+            "critical.max_speed=2e3 (rad/s); repeatable. Fields are the subcommand's options (model/analyses.py).")
 STYLE = {"ok": "green", "check failed": "yellow"}
 
 
@@ -51,8 +51,8 @@ def _print_record(rec) -> None:
 def run(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file (YAML) with an 'analyses:' section."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Report folder (default reports/<model stem>/)."),
-    only: Optional[str] = typer.Option(None, "--only", help=ONLY_HELP),
-    set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
+    only: Optional[str] = typer.Option(None, "--only", metavar="TYPES", help=ONLY_HELP),
+    set_: Optional[List[str]] = typer.Option(None, "--set", metavar="TYPE.FIELD=VALUE", help=SET_HELP),
     plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write the PNGs (default: as each entry says)."),
 ):
     """Run every analysis listed in the model file's 'analyses:' section (default: critical and eigen).
@@ -85,12 +85,12 @@ def run(
 
 def batch(
     spec: str = typer.Argument(..., metavar="DIR_OR_GLOB", help="A folder (every *.yaml below it), a glob ('models/**/*.yaml') or a file."),
-    out: Path = typer.Option(..., "--out", "-o", help="Reports folder: REPORTS/<model stem>/, index.json, index.html."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Parallel processes (default: the number of cores)."),
-    only: Optional[str] = typer.Option(None, "--only", help=ONLY_HELP),
-    set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
+    out: Path = typer.Option(..., "--out", "-o", metavar="REPORTS", help="Reports folder: REPORTS/<model stem>/, index.json, index.html."),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, metavar="N", show_default=False, help="Parallel processes (default: the number of cores)."),
+    only: Optional[str] = typer.Option(None, "--only", metavar="TYPES", help=ONLY_HELP),
+    set_: Optional[List[str]] = typer.Option(None, "--set", metavar="TYPE.FIELD=VALUE", help=SET_HELP),
     plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="Write the PNGs (default: as each entry says)."),
-    timeout: Optional[float] = typer.Option(None, "--timeout", min=0.001, help="Stop a model still running after this many seconds (it counts as failed; its finished reports stay)."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="SECONDS", help="Stop a model still running after this many seconds (it counts as failed; its finished reports stay)."),
 ):
     """'run' on every model file, in parallel processes, with a summary, index.json and index.html.
 
@@ -102,8 +102,8 @@ def batch(
     from .report.index_html import write_index_html
     from .runner import discover, index_json, report_names, run_batch
 
-    if timeout is not None and not math.isfinite(timeout):
-        fail(f"--timeout: expected a finite number of seconds; found {timeout:g}")
+    if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
+        fail(f"--timeout: expected a positive, finite number of seconds; found {timeout:g}")
     kinds, sets = _options(only, set_)
     files = discover(spec)
     if not files:

@@ -1,6 +1,6 @@
 """Certificates that no untracked eigenvalue enters the search box between two speeds.
 
-The Campbell tracker (``campbell.track``) follows every eigenvalue of the box
+The Campbell tracker (``tracking.track``) follows every eigenvalue of the box
 ``B`` across the speed sweep.  At a *verified* speed the argument principle
 counts the zeros in ``B`` from resolved samples of ``f = log det M`` along its
 edges (``nep.ContourCounter``).  Between two verified speeds ``Ω_a < Ω_b``
@@ -16,13 +16,23 @@ sample ``z`` the certificate asks that ``f̃(z, ·)`` be resolved over
 (``nep._needs_refinement``): the derivative ∂f̃/∂Ω at either end predicts a
 change below ``nep.SLOPE_STEP``, the trapezoid rule from the two end
 derivatives matches the measured change within 0.3, and the phase and
-magnitude changes are small.  An untracked zero that crosses an edge between
-the two speeds, at velocity ``v``, is at distances ``d_a`` and ``d_b`` from
-the edge at the ends with ``|v| (Ω_b − Ω_a) ≥ d_a + d_b``, so the derivative
-``|v| / d`` at the nearer end predicts a change of at least 2 there: such an
-interval is never certified and is split.  So on a certified interval the
-tracked branches are every zero in ``B`` at every speed of the grid inside
-it, while the count itself is evaluated only at its ends.
+magnitude changes are small.  This is the standard of evidence of the count
+itself (sampled data resolved at its spacing, not interval arithmetic):
+
+* an untracked zero moving steadily across an edge, at velocity ``v``, is at
+  distances ``d_a``, ``d_b`` from it at the ends with ``|v| (Ω_b − Ω_a) ≈
+  d_a + d_b``, so ``|v| / d`` at the nearer end predicts a change of about 2
+  or more there;
+* one that moves slowly at the ends and fast in between still turns the
+  phase at the samples near where it crosses by O(1) while the end
+  derivatives predict little: the trapezoid and phase tests see that;
+* one within a sample spacing of an edge at an end is seen by that end's own
+  count, whose refinement places samples next to it (and the union of both
+  ends' samples is tested).
+
+Such an interval is not certified and is split.  On a certified interval the
+tracked branches are taken to be every zero in ``B`` at every speed of the
+grid inside it, while the count itself is evaluated only at its ends.
 
 Derivatives in Ω are forward differences of ``f`` (one extra evaluation per
 sample); those of the tracked eigenvalues are taken from their values at the

@@ -20,9 +20,9 @@ the box of ``eigen``) is followed across a sweep of reference speeds:
    fails, continuation goes speed by speed (``continue_to``), halving the
    step (up to ``MAX_DEPTH`` times), which resolves veering;
 4. the argument principle counts the zeros in ``B`` at a few speeds;
-   between two counted speeds ``certify.certified`` proves that no untracked
-   zero crossed an edge (else the interval is halved, down to adjacent
-   speeds, each counted).  If a count differs from the branches inside
+   between two counted speeds ``certify.certified`` checks, to the standard
+   of the count itself, that no untracked zero crossed an edge (else the
+   interval is halved, down to adjacent speeds, each counted).  If a count differs from the branches inside
    ``B`` (a mode entered from above F, or one was lost), the zeros are
    re-solved and matched to the branches, unmatched ones starting new
    branches.  So nothing is lost or gained silently.
