@@ -304,3 +304,11 @@ def test_every_subcommand_reads_its_analyses_entry(tmp_path):
     plain.write_text(text)
     res = cli.invoke(app, ["campbell", str(plain)])
     assert res.exit_code == 2 and "--speeds" in res.output
+
+
+def test_batch_names_a_missing_folder(tmp_path):
+    res = cli("batch", tmp_path / "nowhere", "--out", tmp_path / "R")
+    assert res.exit_code == 2 and "no such file or folder" in res.output
+    (tmp_path / "empty").mkdir()
+    res = cli("batch", tmp_path / "empty", "--out", tmp_path / "R")
+    assert res.exit_code == 2 and "no model files" in res.output

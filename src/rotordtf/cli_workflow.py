@@ -107,6 +107,8 @@ def batch(
     kinds, sets = _options(only, set_)
     files = discover(spec)
     if not files:
+        if not any(c in spec for c in "*?[") and not Path(spec).exists():
+            fail(f"{spec}: no such file or folder")
         fail(f"{spec}: no model files (*.yaml, *.yml) found")
     names = report_names(files)
     jobs = jobs or os.cpu_count() or 1
