@@ -191,7 +191,7 @@ def _from_estimates(fn: EigenFunction, box: nep.Box, counter=None) -> list[nep.Z
     """Zeros in ``box`` by Newton from the quadratic model's estimates, verified by
     the exact count of ``box`` (with ``counter``'s samples if given); None (use the
     contour solver) if anything disagrees."""
-    est, x0 = guess.estimates(fn.system, fn.speed, vectors=True)
+    est, x0 = guess.estimates(fn.system, fn.speed, vectors=True, upto=1.05 * box.y1)
     sel = (est.imag <= 1.05 * box.y1) & (est.imag >= 0.5 * box.y0) & (np.abs(est.real) <= 1.05 * box.x1)
     zeros = nep.from_estimates(fn, box, est[sel], x0[:, sel], 1e-8 * max(box.y1, 1.0), counter)
     return None if zeros is None else sorted(zeros, key=lambda zr: (zr.z.imag, zr.z.real))

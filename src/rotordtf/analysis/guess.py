@@ -102,16 +102,18 @@ def _quadratic_eig(k, c, m, vectors: bool):
     return scipy.linalg.eig(a, b) if vectors else (scipy.linalg.eigvals(a, b), None)
 
 
-def estimates(system: System, speed: float, vectors: bool = False):
+def estimates(system: System, speed: float, vectors: bool = False, upto: float | None = None):
     """Eigenvalue estimates with ``Im > 0`` (rad/s), sorted by frequency.
 
     With ``vectors``, also the matching start vectors for Newton on the exact
-    system (``system.n`` × m, scaled unknowns; see :func:`bordered_vectors`).
+    system (``system.n`` × m, scaled unknowns; see :func:`bordered_vectors`),
+    for the estimates with ``Im ≤ upto`` if given (NaN columns for the rest).
     Results are kept on the system (per speed), so asking twice costs nothing.
     """
     cache = system.__dict__.setdefault("_estimates", {})
-    if (speed, True) in cache:
-        lam, x0 = cache[(speed, True)]
+    key = (speed, True, upto)
+    if key in cache:
+        lam, x0 = cache[key]
         return (lam, x0) if vectors else lam
     if not vectors and (speed, False) in cache:
         return cache[(speed, False)]
@@ -128,9 +130,11 @@ def estimates(system: System, speed: float, vectors: bool = False):
         cache[(speed, False)] = lam
         return lam
     vec = vec[:n, sel][:, order]
-    out = (lam, bordered_vectors(system, speed, lam, basis @ vec))
-    cache[(speed, True)] = out
-    return out
+    wanted = np.ones(len(lam), bool) if upto is None else lam.imag <= upto
+    x0 = np.full((system.n, len(lam)), np.nan + 0j)
+    x0[:, wanted] = bordered_vectors(system, speed, lam[wanted], basis @ vec[:, wanted])
+    cache[key] = (lam, x0)
+    return lam, x0
 
 
 def bordered_vectors(system: System, speed: float, lam: np.ndarray, nodal: np.ndarray) -> np.ndarray:
