@@ -122,8 +122,8 @@ def test_a_missing_estimate_is_caught_by_the_count(monkeypatch):
     honest = eigen(model, 300.0, modes=6)
     real = guess.estimates
 
-    def drop_third(system, speed, vectors=False):
-        lam, vec = real(system, speed, vectors=True)
+    def drop_third(system, speed, vectors=False, upto=None):
+        lam, vec = real(system, speed, vectors=True, upto=upto)
         keep = np.arange(len(lam)) != 2
         return (lam[keep], vec[:, keep]) if vectors else lam[keep]
 
