@@ -99,3 +99,8 @@ def test_band_matvec_matches_dense(dense_up_to, monkeypatch):
     np.testing.assert_allclose(banded.band_matvec(ab, system.kl, system.ku, x), dense @ x, rtol=1e-13, atol=1e-10)
     np.testing.assert_allclose(banded.band_matvec(ab, system.kl, system.ku, x[:, 0]), dense @ x[:, 0],
                                rtol=1e-13, atol=1e-10)
+    # a stack at once (Newton's products), each matrix with its own vector
+    abs_ = system.band(np.array([700j, 30 + 1200j]), 1000.0)
+    got = banded.band_matvecs(abs_, system.kl, system.ku, x[:, :2].T)
+    ref = [banded.band_to_dense(a, system.kl, system.ku) @ v for a, v in zip(abs_, x[:, :2].T)]
+    np.testing.assert_allclose(got, ref, rtol=1e-13, atol=1e-10)

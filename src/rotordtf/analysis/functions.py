@@ -47,9 +47,9 @@ class EigenFunction:
         """``M x`` from one band storage of ``factors_band``."""
         return banded.band_matvec(ab, self.system.kl, self.system.ku, x)
 
-    def band_dense(self, abs_):
-        """Dense ``M`` (m, n, n) from a stack of band storages of ``factors_band``."""
-        return banded.band_expand(abs_, self.system.kl, self.system.ku)
+    def band_matvecs(self, abs_, xs):
+        """``M_k x_k`` for a stack of band storages of ``factors_band`` and vectors (m, n)."""
+        return banded.band_matvecs(abs_, self.system.kl, self.system.ku, xs)
 
     def factors(self, z):
         ab = self.system.band(*self.args(z))

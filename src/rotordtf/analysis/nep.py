@@ -462,10 +462,10 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
         m = len(act)
         cur = ab[:m]
         xa = x[act]
-        mx = np.einsum("kij,kj->ki", fn.band_dense(cur), xa)
+        mx = fn.band_matvecs(cur, xa)
         rhs = np.empty_like(mx)
         if fresh.any():
-            rhs[fresh] = (np.einsum("kij,kj->ki", fn.band_dense(ab[m:]), xa[fresh]) - mx[fresh]) / h[:, None]
+            rhs[fresh] = (fn.band_matvecs(ab[m:], xa[fresh]) - mx[fresh]) / h[:, None]
         if chord.any():
             rhs[chord] = given[act[chord]]
         sec = ~fresh & ~chord

@@ -127,3 +127,21 @@ def band_matvec(ab: np.ndarray, kl: int, ku: int, x: np.ndarray) -> np.ndarray:
     flat, i, j = _gather(ab.shape[0], n, kl, ku)
     a = scipy.sparse.csr_matrix((ab.reshape(-1)[flat], (i, j)), shape=(n, n))
     return a @ x
+
+
+_SCATTER: dict[tuple, tuple[np.ndarray, np.ndarray, "scipy.sparse.csr_matrix"]] = {}
+
+
+def band_matvecs(abs_: np.ndarray, kl: int, ku: int, xs: np.ndarray) -> np.ndarray:
+    """``A_k @ x_k`` for a stack of band storages (m, rows, n) and vectors (m, n):
+    the stored entries times the matching ``x`` entries, summed into rows by one
+    sparse 0/1 matrix (no dense expansion)."""
+    m, rows, n = abs_.shape
+    key = (rows, n, kl, ku)
+    if key not in _SCATTER:
+        flat, i, j = _gather(rows, n, kl, ku)
+        rows_of = scipy.sparse.csr_matrix((np.ones(len(i)), (i, np.arange(len(i)))), shape=(n, len(i)))
+        _SCATTER[key] = (flat, j, rows_of)
+    flat, j, rows_of = _SCATTER[key]
+    prod = abs_.reshape(m, -1)[:, flat] * np.asarray(xs)[:, j]  # (m, entries)
+    return np.asarray(rows_of @ prod.T).T
