@@ -203,3 +203,15 @@ def test_modes_and_max_freq_exclude_each_other_and_the_command_line_wins(tmp_pat
     res = runner.invoke(app, ["campbell", str(bad)])
     assert res.exit_code == 2 and "b.yaml:" in res.output and "analyses[0].modes" in res.output
 
+
+
+def test_a_mode_unstable_from_the_first_speed_is_named_with_its_whirl():
+    text = open(CATALOGUE).read()
+    for b, node in (("B1", "n0"), ("B2", "n3")):
+        old = f"  - {{id: {b}, node: {node}, kxx: 2.0e7, kyy: 2.0e7, cxx: 1000, cyy: 1000}}\n"
+        text = text.replace(old, f"  - {{id: {b}, node: {node}, kxx: 2.0e7, kyy: 2.0e7, cxx: 1000, cyy: 1000,"
+                            " kxy: 3.0e5, kyx: -3.0e5}\n")
+    camp = campbell(loads_model(text), np.linspace(0, 1000, 6), max_freq=1000.0)
+    ons = camp.onset
+    assert ons["status"] == "unstable_at_start" and ons["speed_rad_s"] == 0
+    assert ons["whirl"] == "forward" and ons["log_dec"] < 0 and ons["freq_rad_s"] > 0  # kxy > 0 drives forward whirl

@@ -58,6 +58,7 @@ def onset(res: CampbellResult, found: list[dict] | None = None) -> dict:
         br = min(start, key=lambda b: b.log_dec[0])
         return {"status": "unstable_at_start", "speed_rad_s": float(res.speeds[0]),
                 "speed_rpm": float(res.speeds[0]) * RPM, "branch": br.id,
+                "freq_rad_s": float(br.lam[0].imag), "whirl": br.whirl[0],
                 "log_dec": float(br.log_dec[0]),
                 "note": "a mode is already unstable at the first speed of the sweep"}
     ons = [c for c in found if c["kind"] == "onset"]
