@@ -85,13 +85,11 @@ def test_batched_logdet_matches_dense_slogdet():
     np.testing.assert_allclose(np.exp(1j * got.imag), sign, atol=1e-10)
 
 
-@pytest.mark.parametrize("dense_up_to", [400, 0])  # expanded to a dense matrix, or sparse
-def test_band_matvec_matches_dense(dense_up_to, monkeypatch):
+def test_band_matvec_matches_dense():
     from rotordtf.dtf import banded
     from rotordtf.dtf.system import System
     from rotordtf.model import load_model
 
-    monkeypatch.setattr(banded, "DENSE_MATVEC", dense_up_to)
     system = System(load_model("models/paper/dual_rotor.yaml"), 3000.0, 1500.0)
     ab = system.band(np.array([700j]), 1000.0)[0]
     dense = banded.band_to_dense(ab, system.kl, system.ku)

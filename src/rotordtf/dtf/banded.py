@@ -12,9 +12,6 @@ import numpy as np
 import scipy.sparse
 from scipy.linalg import lapack
 
-#: largest order for which ``band_matvec`` expands to a dense matrix (faster than scattering)
-DENSE_MATVEC = 400
-
 
 class SingularMatrix(ArithmeticError):
     """The banded matrix is exactly singular at this point."""
@@ -85,7 +82,7 @@ def band_to_dense(ab: np.ndarray, kl: int, ku: int) -> np.ndarray:
 
 
 _GATHER: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-_DENSE: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+_SCATTER: dict[tuple, tuple[np.ndarray, np.ndarray, "scipy.sparse.csr_matrix"]] = {}
 
 
 def _gather(rows: int, n: int, kl: int, ku: int):
@@ -99,49 +96,30 @@ def _gather(rows: int, n: int, kl: int, ku: int):
     return _GATHER[key]
 
 
-def _dense_index(rows: int, n: int, kl: int, ku: int) -> tuple[np.ndarray, np.ndarray]:
-    """Row-major dense positions of the stored band entries and their flat band indices (sorted)."""
-    key = (rows, n, kl, ku)
-    if key not in _DENSE:
-        flat, i, j = _gather(rows, n, kl, ku)
-        lin = i * n + j
-        order = np.argsort(lin)
-        _DENSE[key] = (lin[order], flat[order])
-    return _DENSE[key]
-
-
-def band_expand(abs_: np.ndarray, kl: int, ku: int) -> np.ndarray:
-    """Dense matrices (m, n, n) of a stack of band storages (m, rows, n)."""
-    m, rows, n = abs_.shape
-    lin, src = _dense_index(rows, n, kl, ku)
-    a = np.zeros((m, n * n), abs_.dtype)
-    a[:, lin] = abs_.reshape(m, -1)[:, src]
-    return a.reshape(m, n, n)
-
-
-def band_matvec(ab: np.ndarray, kl: int, ku: int, x: np.ndarray) -> np.ndarray:
-    """``A @ x`` for one matrix in band storage; ``x`` a vector or n×k array."""
-    n = ab.shape[-1]
-    if n <= DENSE_MATVEC:
-        return band_expand(ab[None], kl, ku)[0] @ x
-    flat, i, j = _gather(ab.shape[0], n, kl, ku)
-    a = scipy.sparse.csr_matrix((ab.reshape(-1)[flat], (i, j)), shape=(n, n))
-    return a @ x
-
-
-_SCATTER: dict[tuple, tuple[np.ndarray, np.ndarray, "scipy.sparse.csr_matrix"]] = {}
-
-
-def band_matvecs(abs_: np.ndarray, kl: int, ku: int, xs: np.ndarray) -> np.ndarray:
-    """``A_k @ x_k`` for a stack of band storages (m, rows, n) and vectors (m, n):
-    the stored entries times the matching ``x`` entries, summed into rows by one
-    sparse 0/1 matrix (no dense expansion)."""
-    m, rows, n = abs_.shape
+def _scatter(rows: int, n: int, kl: int, ku: int):
+    """The stored entries' flat indices and columns, and the sparse 0/1 matrix (n, entries)
+    that sums each entry into its row: ``A x = S (ab.flat[flat] * x[j])``."""
     key = (rows, n, kl, ku)
     if key not in _SCATTER:
         flat, i, j = _gather(rows, n, kl, ku)
         rows_of = scipy.sparse.csr_matrix((np.ones(len(i)), (i, np.arange(len(i)))), shape=(n, len(i)))
         _SCATTER[key] = (flat, j, rows_of)
-    flat, j, rows_of = _SCATTER[key]
+    return _SCATTER[key]
+
+
+def band_matvec(ab: np.ndarray, kl: int, ku: int, x: np.ndarray) -> np.ndarray:
+    """``A @ x`` for one matrix in band storage; ``x`` a vector or n×k array."""
+    rows, n = ab.shape
+    flat, j, rows_of = _scatter(rows, n, kl, ku)
+    x = np.asarray(x)
+    y = rows_of @ (ab.reshape(-1)[flat][:, None] * x.reshape(n, -1)[j])
+    return y if x.ndim == 2 else y[:, 0]
+
+
+def band_matvecs(abs_: np.ndarray, kl: int, ku: int, xs: np.ndarray) -> np.ndarray:
+    """``A_k @ x_k`` for a stack of band storages (m, rows, n) and vectors (m, n)
+    (no dense expansion)."""
+    m, rows, n = abs_.shape
+    flat, j, rows_of = _scatter(rows, n, kl, ku)
     prod = abs_.reshape(m, -1)[:, flat] * np.asarray(xs)[:, j]  # (m, entries)
     return np.asarray(rows_of @ prod.T).T
