@@ -13,7 +13,7 @@ The tracked eigenvalues ``λ_k(Ω)`` are known, so the deflated function
 has as zeros only the eigenvalues that are *not* tracked.  At every edge
 sample ``z`` the certificate asks that ``f̃(z, ·)`` be resolved over
 ``[Ω_a, Ω_b]`` by the same tests the counter applies along an edge
-(``nep._needs_refinement``): the derivative ∂f̃/∂Ω at either end predicts a
+(``nep.unresolved``): the derivative ∂f̃/∂Ω at either end predicts a
 change below ``nep.SLOPE_STEP``, the trapezoid rule from the two end
 derivatives matches the measured change within 0.3, and the phase and
 magnitude changes are small.  This is the standard of evidence of the count
@@ -132,10 +132,7 @@ def certified(system, a: EdgeSamples, b: EdgeSamples, tracked: list[tuple], eps:
         d = d.real + 1j * nep._wrap(d.imag)
         ga = wa + np.sum(da / (z - la), axis=1)
         gb = wb + np.sum(db / (z - lb), axis=1)
-        slope = np.maximum(np.abs(ga), np.abs(gb)) * h
-        bad = ((slope > nep.SLOPE_STEP) | (np.abs(d - 0.5 * h * (ga + gb)) > 0.3)
-               | (np.abs(d.imag) > nep.LINE_PHASE_STEP) | (np.abs(d.real) > nep.LOGMAG_STEP))
-        if bad.any():
+        if nep.unresolved(d, h * ga, h * gb).any():
             return False
     return True
 

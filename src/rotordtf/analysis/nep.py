@@ -120,10 +120,17 @@ def _needs_refinement(t, f, df):
     """
     dt = np.diff(t)
     d = np.diff(f)
-    meas = d.real + 1j * _wrap(d.imag)
-    pred = 0.5 * (df[:-1] + df[1:]) * dt
-    slope = np.maximum(np.abs(df[:-1]), np.abs(df[1:])) * dt
-    return ((slope > SLOPE_STEP) | (np.abs(meas - pred) > 0.3)
+    return unresolved(d.real + 1j * _wrap(d.imag), df[:-1] * dt, df[1:] * dt)
+
+
+def unresolved(meas: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """Whether a measured increment of ``log det M`` over an interval is not resolved by
+    the increments its end derivatives predict (``start``, ``end``: derivative × length):
+    a predicted change above ``SLOPE_STEP``, a trapezoid mismatch above 0.3, or a phase
+    or magnitude step above ``LINE_PHASE_STEP`` / ``LOGMAG_STEP``.  Used along edges
+    (``_needs_refinement``) and across speeds (``certify.certified``)."""
+    slope = np.maximum(np.abs(start), np.abs(end))
+    return ((slope > SLOPE_STEP) | (np.abs(meas - 0.5 * (start + end)) > 0.3)
             | (np.abs(meas.imag) > LINE_PHASE_STEP) | (np.abs(meas.real) > LOGMAG_STEP))
 
 
@@ -481,8 +488,10 @@ def newton_batch(fn: MatrixFunction, zs: np.ndarray, xs: np.ndarray, tol: float 
         step = np.einsum("ki,ki->k", w[k].conj(), x[k]) / denom[go]
         z[k] -= step
         size = np.linalg.norm(u[go], axis=1, keepdims=True)
-        turn = np.einsum("ki,ki->k", x[k].conj(), u[go]) / size[:, 0]  # M' x follows x's phase
-        slope[k] = rhs[go] * np.where(turn != 0, turn / np.where(turn != 0, np.abs(turn), 1), 1)[:, None]
+        turn = np.einsum("ki,ki->k", x[k].conj(), u[go])  # the new x's phase against the old one's
+        phase = np.ones_like(turn)
+        phase[turn != 0] = turn[turn != 0] / np.abs(turn[turn != 0])
+        slope[k] = rhs[go] * phase[:, None]  # M' x follows x's phase
         x[k] = u[go] / size
         before_mx[k] = rhs[go] / size
         prev, last[k] = last[k], np.abs(step)
