@@ -194,18 +194,10 @@ class Tracker:
         nb, out = len(active), []
         if nb == 0:
             return [[] for _ in speeds]
-        pred, xs, dxs, at = [], [], [], []
-        for w in speeds:
-            for a in active:
-                guess = _extrapolate_vector(a, w)
-                pred.append(_extrapolate(a["hist"], w))
-                xs.append(guess[0])
-                dxs.append(guess[1])
-                at.append(w)
+        pred, xs, dxs = (np.concatenate(p) for p in zip(*(_predict(active, w) for w in speeds)))
         self.stats["newton_solves"] += len(pred)
-        z, x, ok, slope = nep.newton_batch(nep_functions.PairSpeeds(self.system, at), np.array(pred),
-                                           np.array(xs).T, tol=NEWTON_TOL, dxs=np.array(dxs).T,
-                                           derivatives=True)
+        z, x, ok, slope = nep.newton_batch(nep_functions.PairSpeeds(self.system, np.repeat(speeds, nb)), pred,
+                                           xs.T, tol=NEWTON_TOL, dxs=dxs.T, derivatives=True)
         x, slope = x.T, slope.T
         prev = active
         for i, w in enumerate(speeds):
@@ -215,9 +207,7 @@ class Tracker:
                 break
             if any(self.shape_mac(a["x"], xi[k]) < MAC_MIN for k, a in enumerate(prev)):
                 break
-            prev = [{**a, "lam": complex(zi[k]), "x": xi[k], "hist": a["hist"][-3:] + [(w, complex(zi[k]))],
-                     "xprev": (a["hist"][-1][0], a["x"], a.get("slope")), "slope": slope[part][k]}
-                    for k, a in enumerate(prev)]
+            prev = [_advanced(a, w, zi[k], xi[k], slope[part][k]) for k, a in enumerate(prev)]
             out.append(prev)
         return out
 
@@ -225,10 +215,8 @@ class Tracker:
         """The branches of ``active`` (at speed ``wa``) continued to speed ``wb``."""
         if not active:
             return []
-        pred = [_extrapolate(a["hist"], wb) for a in active]
-        guesses = [_extrapolate_vector(a, wb) for a in active]
-        z, x, ok, slope = self.newton(wb, pred, np.array([g[0] for g in guesses]),
-                                      dx=np.array([g[1] for g in guesses]))
+        pred, xs, dxs = _predict(active, wb)
+        z, x, ok, slope = self.newton(wb, pred, xs, dx=dxs)
         good = ok.copy()
         for k, a in enumerate(active):
             if good[k] and self.shape_mac(a["x"], x[k]) < MAC_MIN:
@@ -256,22 +244,23 @@ class Tracker:
                 return self.continue_to(self.continue_to(active, wa, mid, depth + 1), mid, wb, depth + 1)
             self.warnings.append(f"branch identity uncertain between {wa:.8g} and {wb:.8g} rad/s "
                                  f"(the step could not be resolved by {MAX_DEPTH} halvings)")
-        out = []
-        for k, a in enumerate(active):
-            if not np.isfinite(z[k]):
-                continue
-            out.append({**a, "lam": complex(z[k]), "x": x[k], "hist": a["hist"][-3:] + [(wb, complex(z[k]))],
-                        "xprev": (a["hist"][-1][0], a["x"], a.get("slope")), "slope": slope[k]})
-        return out
+        return [_advanced(a, wb, z[k], x[k], slope[k]) for k, a in enumerate(active) if np.isfinite(z[k])]
 
     def edges(self, speed: float, grid: certify.EdgeSamples | None = None) -> certify.EdgeSamples:
         """The box's edge samples and count at ``speed`` (``certify.sample``); an eigenvalue on
         the top edge moves the box by a hair."""
+        def sample():
+            self.stats["counts"] += 1
+            return certify.sample(self.system, self.box, speed, self.eps, grid, self.stats,
+                                  self.counters.pop(speed, None))
+
+        return self._off_the_edge(sample, speed)
+
+    def _off_the_edge(self, call, speed: float):
+        """``call()``, moving the box by a hair (up to four times) while an eigenvalue is on its edge."""
         for attempt in range(4):
             try:
-                self.stats["counts"] += 1
-                return certify.sample(self.system, self.box, speed, self.eps, grid, self.stats,
-                                      self.counters.pop(speed, None))
+                return call()
             except nep.RootOnContour:
                 self._nudge(attempt)
         raise nep.SearchFailed(f"an eigenvalue stays on the edge of the search box at {speed:.8g} rad/s")
@@ -291,14 +280,7 @@ class Tracker:
 
     def resolve(self, active: list[dict], speed: float, new_id) -> list[dict]:
         """Re-solve the box at ``speed`` and match the zeros to ``active`` (new branches get ``new_id()``)."""
-        for attempt in range(4):
-            try:
-                zeros = self.full_solve(speed)
-                break
-            except nep.RootOnContour:
-                self._nudge(attempt)
-        else:
-            raise nep.SearchFailed(f"an eigenvalue stays on the edge of the search box at {speed:.8g} rad/s")
+        zeros = self._off_the_edge(lambda: self.full_solve(speed), speed)
         from scipy.optimize import linear_sum_assignment
 
         cand = [a for a in active if self.in_box(a["lam"])]
@@ -319,6 +301,20 @@ class Tracker:
             if c not in used:
                 matched.append({"branch": new_id(), "lam": zl, "x": zx, "hist": [(speed, zl), (speed, zl)]})
         return matched + rest
+
+
+def _predict(active: list[dict], w: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every branch's predicted eigenvalue, mode vector and ``M' x`` at speed ``w`` (rows)."""
+    guesses = [_extrapolate_vector(a, w) for a in active]
+    return (np.array([_extrapolate(a["hist"], w) for a in active], complex),
+            np.array([g[0] for g in guesses]), np.array([g[1] for g in guesses]))
+
+
+def _advanced(a: dict, w: float, lam: complex, x: np.ndarray, slope: np.ndarray) -> dict:
+    """Branch ``a`` continued to speed ``w`` (value ``lam``, vector ``x``, ``M' x`` ``slope``)."""
+    lam = complex(lam)
+    return {**a, "lam": lam, "x": x, "hist": a["hist"][-3:] + [(w, lam)],
+            "xprev": (a["hist"][-1][0], a["x"], a.get("slope")), "slope": slope}
 
 
 def _extrapolate(hist: list[tuple[float, complex]], w: float) -> complex:
