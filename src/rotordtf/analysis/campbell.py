@@ -14,7 +14,7 @@ import numpy as np
 
 from ..dtf.system import table_outside
 from . import nep
-from .tracking import RPM, Branch, CampbellResult, track, track_modes
+from .tracking import RPM, Branch, CampbellResult, real_part, track, track_modes
 
 __all__ = ["Campbell", "campbell", "intersections", "order_rate", "has_damping", "default_max_freq",
            "track", "track_modes", "CampbellResult", "Branch"]
@@ -73,7 +73,7 @@ def intersections(res: CampbellResult, orders, rate: float = 1.0) -> list[dict]:
                     w = _root(res, br, i, i + 1, g)
                     lam, x = _point(res, br, i, i + 1, w) if w != res.speeds[i] else (br.lam[i], br.vectors[i])
                     word, _ = res.tracker.classify(lam, x)
-                    re = 0.0 if abs(lam.real) <= 1e-12 * abs(lam) else lam.real  # undamped: exactly 0
+                    re = float(real_part(lam))  # undamped: exactly 0
                     out.append({"order": float(order), "branch": br.id, "speed_rad_s": w, "speed_rpm": w * RPM,
                                 "freq_rad_s": lam.imag, "freq_hz": lam.imag / (2 * np.pi), "whirl": word,
                                 "log_dec": -2 * np.pi * re / lam.imag,

@@ -52,6 +52,12 @@ NEUTRAL = 1e-9  #: |Re λ| / |λ| below this is neutral (undamped), neither stab
 RPM = 60 / (2 * np.pi)
 
 
+def real_part(lam):
+    """Re λ, with rounding-level values (|Re λ| ≤ 1e-12 |λ|: undamped modes) set to exactly 0."""
+    re = np.real(lam)
+    return np.where(np.abs(re) <= 1e-12 * np.abs(lam), 0.0, re)
+
+
 @dataclass
 class Branch:
     """One tracked whirl branch: its eigenvalue at every sweep speed (NaN where absent)."""
@@ -69,9 +75,7 @@ class Branch:
 
     @property
     def _re(self) -> np.ndarray:
-        """Re λ, with rounding-level values (|Re λ| ≤ 1e-12 |λ|, undamped modes) set to 0."""
-        re = self.lam.real
-        return np.where(np.abs(re) <= 1e-12 * np.abs(self.lam), 0.0, re)
+        return real_part(self.lam)
 
     @property
     def log_dec(self) -> np.ndarray:
