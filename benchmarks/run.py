@@ -445,9 +445,12 @@ def targets(results):
                 return r
         return None
 
+    def pair(res, q):
+        """rotordtf's row and ROSS's at 4 el/seg for question ``q``."""
+        return row(res, "rotordtf", "-", q), row(res, "ROSS", 4, q)
+
     if dual:
-        rd = row(dual, "rotordtf", "-", "unbalance")
-        ross4 = row(dual, "ROSS", 4, "unbalance")
+        rd, ross4 = pair(dual, "unbalance")
         if rd and ross4:
             x = ross4["time"] / rd["time"]
             out.append(f"- 1000-speed unbalance sweep, dual rotor, vs ROSS `run_unbalance_response` at "
@@ -458,8 +461,7 @@ def targets(results):
                 out.append(f"  Engine fast path (direct band/LU loop): {ross4['time'] / eng['time']:.1f}x "
                            f"({fmt_t(eng['time'])}).")
     for res in results:
-        rd = row(res, "rotordtf", "-", "campbell")
-        ross4 = row(res, "ROSS", 4, "campbell")
+        rd, ross4 = pair(res, "campbell")
         if rd and ross4:
             x = ross4["time"] / rd["time"]
             miss = "" if x >= 10 else f", by a factor {10 / x:.3g}"
@@ -467,8 +469,7 @@ def targets(results):
                        f"**{x:.3g}x** faster (target ≥ 10x: {'met' if x >= 10 else 'MISSED'}{miss}); "
                        f"rotordtf {fmt_t(rd['time'])}, ROSS {fmt_t(ross4['time'])}.")
     for res in results:
-        rd = row(res, "rotordtf", "-", "eigen")
-        r4 = row(res, "ROSS", 4, "eigen")
+        rd, r4 = pair(res, "eigen")
         if rd and r4:
             x = rd["time"] / r4["time"]
             acc = r4["err"] / rd["err"] if rd["err"] > 0 else float("inf")
